@@ -1,0 +1,3 @@
+//! The cases, one module per crate.
+
+pub mod mesh;
