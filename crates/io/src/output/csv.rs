@@ -1,0 +1,135 @@
+//! CSV time series with units in the header (`t [s],mass [kg],…`), appended row by
+//! row and flushed after each row, so rows already written survive a crash.
+
+use std::fs::{File, OpenOptions};
+use std::io::{Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+
+use super::OutputError;
+
+/// An append-only CSV series.
+#[derive(Debug)]
+pub struct CsvSeries {
+    path: PathBuf,
+    file: File,
+    columns: usize,
+}
+
+fn header_line(columns: &[(&str, &str)]) -> String {
+    columns
+        .iter()
+        .map(|(name, unit)| format!("{name} [{unit}]"))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+impl CsvSeries {
+    /// Opens the series at `path` with `columns` as `(name, unit)` pairs (unit `"1"`
+    /// for dimensionless), e.g. `[("t", "s"), ("mass", "kg")]`.
+    ///
+    /// A new or empty file gets the header. An existing file must have the same header
+    /// (else an error, nothing is changed) and is appended to; after a crash, a torn
+    /// last line (no final newline) is dropped, complete rows are kept.
+    pub fn open(
+        path: impl AsRef<Path>,
+        columns: &[(&str, &str)],
+    ) -> Result<CsvSeries, OutputError> {
+        let path = path.as_ref().to_path_buf();
+        let header = header_line(columns);
+        let mut file = OpenOptions::new()
+            .read(true)
+            .append(true)
+            .create(true)
+            .open(&path)
+            .map_err(OutputError::io(&path))?;
+        let mut text = String::new();
+        file.read_to_string(&mut text)
+            .map_err(OutputError::io(&path))?;
+        if text.is_empty() {
+            file.write_all(format!("{header}\n").as_bytes())
+                .map_err(OutputError::io(&path))?;
+        } else {
+            let first = text.lines().next().unwrap_or("");
+            if first != header {
+                return Err(OutputError::Csv {
+                    path,
+                    message: format!(
+                        "existing header '{first}'; expected '{header}' (use a new file for other columns)"
+                    ),
+                });
+            }
+            if !text.ends_with('\n') {
+                let keep = text.rfind('\n').map_or(0, |i| i + 1) as u64;
+                file.set_len(keep).map_err(OutputError::io(&path))?;
+                file.seek(SeekFrom::End(0))
+                    .map_err(OutputError::io(&path))?;
+                if keep == 0 {
+                    file.write_all(format!("{header}\n").as_bytes())
+                        .map_err(OutputError::io(&path))?;
+                }
+            }
+        }
+        file.flush().map_err(OutputError::io(&path))?;
+        Ok(CsvSeries {
+            path,
+            file,
+            columns: columns.len(),
+        })
+    }
+
+    /// The file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Appends one row (one value per column, in the header's order) and flushes it.
+    /// Values are written in Rust's shortest round-trip form, so they read back exactly.
+    pub fn append(&mut self, row: &[f64]) -> Result<(), OutputError> {
+        if row.len() != self.columns {
+            return Err(OutputError::Csv {
+                path: self.path.clone(),
+                message: format!(
+                    "a row of {} values; expected {} (one per column)",
+                    row.len(),
+                    self.columns
+                ),
+            });
+        }
+        let mut line = row
+            .iter()
+            .map(|v| format!("{v:?}"))
+            .collect::<Vec<_>>()
+            .join(",");
+        line.push('\n');
+        self.file
+            .write_all(line.as_bytes())
+            .map_err(OutputError::io(&self.path))?;
+        self.file.flush().map_err(OutputError::io(&self.path))
+    }
+}
+
+/// Reads a CSV series back: the header cells and the rows as numbers.
+pub fn read_csv(path: impl AsRef<Path>) -> Result<(Vec<String>, Vec<Vec<f64>>), OutputError> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(OutputError::io(path))?;
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap_or("")
+        .split(',')
+        .map(str::to_string)
+        .collect::<Vec<_>>();
+    let mut rows = Vec::new();
+    for (n, line) in lines.enumerate() {
+        let row = line
+            .split(',')
+            .map(|v| v.trim().parse::<f64>())
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| OutputError::Csv {
+                path: path.to_path_buf(),
+                message: format!("line {}: {e}", n + 2),
+            })?;
+        rows.push(row);
+    }
+    Ok((header, rows))
+}
