@@ -1,0 +1,173 @@
+//! `sluice check`: every example scene is accepted, every bad scene rejected with the
+//! messages that sluice-io's own test asserts (key path, line:column, expectation), and
+//! the plan switches on only the physics a scene needs.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn examples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn ron_files(dir: &std::path::Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn accepts_every_example_scene() {
+    let files = ron_files(&examples());
+    assert!(
+        files.len() >= 6,
+        "the paper's four cases and the demos: {files:?}"
+    );
+    for f in files {
+        let out = Command::new(env!("CARGO_BIN_EXE_sluice"))
+            .arg("check")
+            .arg(&f)
+            .output()
+            .unwrap();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            f.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            stdout.contains(": valid") && stdout.contains("solvers"),
+            "{stdout}"
+        );
+    }
+}
+
+#[test]
+fn rejects_every_bad_scene_with_the_scene_error() {
+    let files = ron_files(&examples().join("bad"));
+    assert!(files.len() >= 15);
+    for f in files {
+        let out = Command::new(env!("CARGO_BIN_EXE_sluice"))
+            .arg("check")
+            .arg(&f)
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{} must be rejected",
+            f.display()
+        );
+        let expected = sluice::io::load_scene(&f).unwrap_err().to_string();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr.trim_end(), expected, "{}", f.display());
+        // Each line names the file, the line and column, the key and what was expected.
+        for line in stderr.lines() {
+            let rest = line
+                .strip_prefix(&format!("{}:", f.display()))
+                .unwrap_or_else(|| panic!("{line}"));
+            let mut parts = rest.splitn(3, ':');
+            let l: usize = parts
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap_or_else(|_| panic!("{line}"));
+            let c: usize = parts
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap_or_else(|_| panic!("{line}"));
+            assert!(l >= 1 && c >= 1, "{line}");
+            assert!(line.contains("expected"), "{line}");
+        }
+    }
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    let out = Command::new(env!("CARGO_BIN_EXE_sluice"))
+        .arg("check")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = Command::new(env!("CARGO_BIN_EXE_sluice"))
+        .arg("frobnicate")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown command 'frobnicate'"));
+}
+
+fn plan(text: &str) -> sluice::Plan {
+    let scene = sluice::io::parse_scene(text, "t.ron").unwrap();
+    sluice::Plan::new(&scene, "t.ron").unwrap()
+}
+
+const GLASS: &str = "materials: [(name: \"glass\", youngs_modulus: 6e10, poisson_ratio: 0.23, density: 2526.0, restitution: 0.97, sliding_friction: 0.09)],
+     particles: [Insert(material: \"glass\", amount: Count(100), diameter: Fixed(0.002), region: Box(min: (0.0, 0.0, 0.0), max: (0.1, 0.1, 0.05)))],";
+
+#[test]
+fn models_no_more_than_the_scene_needs() {
+    let dem_only = plan(&format!(
+        "(domain: (size: (0.1, 0.1, 0.1), cells: (10, 10, 10)), {GLASS} end_time: 1.0)"
+    ));
+    assert_eq!(dem_only.solvers(), ["DEM"]);
+    assert!(dem_only.coupling.is_none());
+    assert_eq!(dem_only.fluid, sluice::FluidModel::None);
+    assert_eq!(dem_only.dem.as_ref().unwrap().particles, 100);
+    // Memory: particles only.
+    assert!((dem_only.memory_bytes - 100.0 * sluice::BYTES_PER_PARTICLE).abs() < 1e-9);
+
+    let gas_bed = plan(&format!(
+        "(domain: (size: (0.1, 0.1, 0.1), cells: (10, 10, 10)), fluids: (gas: (density: 1.2, viscosity: 1.8e-5)), {GLASS} end_time: 1.0)"
+    ));
+    assert_eq!(
+        gas_bed.solvers(),
+        [
+            "void fraction",
+            "incompressible flow",
+            "fluid-particle coupling",
+            "DEM"
+        ]
+    );
+    let expected = 1000.0 * (sluice::BYTES_PER_CELL_FLOW + sluice::BYTES_PER_CELL_COUPLING)
+        + 100.0 * sluice::BYTES_PER_PARTICLE;
+    assert!((gas_bed.memory_bytes - expected).abs() < 1e-6);
+
+    let no_tension = plan(
+        "(domain: (size: (0.1, 0.01, 0.1), cells: (10, 1, 10)),
+          fluids: (liquid: (density: 1000.0, viscosity: 1e-3), gas: (density: 1.0, viscosity: 1e-5)),
+          end_time: 1.0)",
+    );
+    assert_eq!(
+        no_tension.solvers(),
+        ["interface transport", "incompressible flow"]
+    );
+    assert_eq!(no_tension.dimension, 2);
+    assert!(no_tension.dem.is_none());
+}
+
+#[test]
+fn a_missing_packed_bed_is_caught_at_check_time() {
+    let dir = std::env::temp_dir().join(format!("sluice-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = dir.join("bed.ron");
+    std::fs::write(
+        &scene,
+        "(domain: (size: (0.1, 0.1, 0.1), cells: (10, 10, 10)),
+          materials: [(name: \"glass\", youngs_modulus: 6e10, poisson_ratio: 0.23, density: 2526.0, restitution: 0.97, sliding_friction: 0.09)],
+          particles: [Packed(material: \"glass\", file: \"nowhere.csv.gz\")],
+          end_time: 1.0)",
+    )
+    .unwrap();
+    let err = sluice::check(&scene).unwrap_err().to_string();
+    assert!(
+        err.starts_with("particles[0].file: ") && err.contains("nowhere.csv.gz"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
