@@ -40,7 +40,12 @@ pub fn draw(chart: &Chart, path: &Path) -> Result<(), String> {
         return Err(format!("chart {} has no plottable points", chart.name));
     }
     let (mut x0, mut x1, mut y0, mut y1) = finite.iter().fold(
-        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
         |(a, b, c, d), &(x, y)| (a.min(x), b.max(x), c.min(y), d.max(y)),
     );
     if chart.log {
@@ -103,21 +108,28 @@ where
         let pts: Vec<(f64, f64)> = s
             .points
             .iter()
-            .filter(|(x, y)| x.is_finite() && y.is_finite() && (!chart.log || (*x > 0.0 && *y > 0.0)))
+            .filter(|(x, y)| {
+                x.is_finite() && y.is_finite() && (!chart.log || (*x > 0.0 && *y > 0.0))
+            })
             .copied()
             .collect();
         if s.line {
             c.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
                 .map_err(|e| e.to_string())?
                 .label(&s.label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                });
             c.draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
                 .map_err(|e| e.to_string())?;
         } else {
-            c.draw_series(pts.iter().map(|&p| Cross::new(p, 5, colour.stroke_width(2))))
-                .map_err(|e| e.to_string())?
-                .label(&s.label)
-                .legend(move |(x, y)| Cross::new((x + 10, y), 5, colour.stroke_width(2)));
+            c.draw_series(
+                pts.iter()
+                    .map(|&p| Cross::new(p, 5, colour.stroke_width(2))),
+            )
+            .map_err(|e| e.to_string())?
+            .label(&s.label)
+            .legend(move |(x, y)| Cross::new((x + 10, y), 5, colour.stroke_width(2)));
         }
     }
     c.configure_series_labels()
@@ -154,7 +166,11 @@ mod tests {
         draw(&chart, &path).unwrap();
         let bytes = std::fs::read(&path).unwrap();
         assert_eq!(&bytes[1..4], b"PNG");
-        assert!(bytes.len() > 5_000, "a chart with text and lines, got {} bytes", bytes.len());
+        assert!(
+            bytes.len() > 5_000,
+            "a chart with text and lines, got {} bytes",
+            bytes.len()
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -17,10 +17,19 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
     ("sluice-dem", &[]),
     ("sluice-vof", &["sluice-mesh"]),
     ("sluice-io", &["sluice-mesh", "sluice-dem", "sluice-vof"]),
-    ("sluice-coupling", &["sluice-mesh", "sluice-vof", "sluice-dem"]),
+    (
+        "sluice-coupling",
+        &["sluice-mesh", "sluice-vof", "sluice-dem"],
+    ),
     (
         "sluice",
-        &["sluice-mesh", "sluice-vof", "sluice-dem", "sluice-coupling", "sluice-io"],
+        &[
+            "sluice-mesh",
+            "sluice-vof",
+            "sluice-dem",
+            "sluice-coupling",
+            "sluice-io",
+        ],
     ),
 ];
 
@@ -59,7 +68,9 @@ pub fn violations(metadata: &serde_json::Value) -> Vec<String> {
     let mut bad = Vec::new();
     for (name, _) in ALLOWED {
         if !found.contains_key(*name) {
-            bad.push(format!("package {name} of the design is missing from the workspace"));
+            bad.push(format!(
+                "package {name} of the design is missing from the workspace"
+            ));
         }
     }
     for (name, deps) in &found {
@@ -126,7 +137,11 @@ mod tests {
         let m = full(("sluice-dem", "sluice-mesh", "normal"));
         let v = violations(&m);
         assert_eq!(v.len(), 1, "{v:?}");
-        assert!(v[0].contains("sluice-dem depends on sluice-mesh"), "{}", v[0]);
+        assert!(
+            v[0].contains("sluice-dem depends on sluice-mesh"),
+            "{}",
+            v[0]
+        );
     }
 
     #[test]
@@ -147,7 +162,11 @@ mod tests {
     fn the_real_workspace_follows_the_design() {
         let m = crate::workspace::metadata().expect("cargo metadata");
         let v = violations(&m);
-        assert!(v.is_empty(), "dependency direction broken:\n{}", v.join("\n"));
+        assert!(
+            v.is_empty(),
+            "dependency direction broken:\n{}",
+            v.join("\n")
+        );
         let page = std::fs::read_to_string(crate::workspace::root().join("ARCHITECTURE.md"))
             .expect("ARCHITECTURE.md exists");
         let gaps = architecture_gaps(&page);

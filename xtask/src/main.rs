@@ -76,12 +76,19 @@ fn validate(args: &[String]) -> Result<bool, String> {
         .collect();
     if list {
         for c in &cases {
-            println!("{:32} {}{}", c.name, c.description, if c.quick { "" } else { " (full only)" });
+            println!(
+                "{:32} {}{}",
+                c.name,
+                c.description,
+                if c.quick { "" } else { " (full only)" }
+            );
         }
         return Ok(true);
     }
     if cases.is_empty() {
-        return Err(format!("no case matches '{pattern}' in this mode (try --list)"));
+        return Err(format!(
+            "no case matches '{pattern}' in this mode (try --list)"
+        ));
     }
     let dir = workspace::target_dir().join("validation");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -102,13 +109,19 @@ fn validate(args: &[String]) -> Result<bool, String> {
                         Err(e) => chart_error = Some(format!("chart {}: {e}", chart.name)),
                     }
                 }
-                let pass = chart_error.is_none() && out.metrics.iter().all(|m| m.pass) && !out.metrics.is_empty();
+                let pass = chart_error.is_none()
+                    && out.metrics.iter().all(|m| m.pass)
+                    && !out.metrics.is_empty();
                 report::CaseReport {
                     name: case.name.into(),
                     description: case.description.into(),
                     wall_s,
                     pass,
-                    error: chart_error.or_else(|| out.metrics.is_empty().then(|| "the case reported no metric".into())),
+                    error: chart_error.or_else(|| {
+                        out.metrics
+                            .is_empty()
+                            .then(|| "the case reported no metric".into())
+                    }),
                     metrics: out.metrics,
                     charts,
                 }
@@ -140,7 +153,11 @@ fn validate(args: &[String]) -> Result<bool, String> {
         }
         reports.push(r);
     }
-    let report = report::Report { commit: workspace::commit(), mode, cases: reports };
+    let report = report::Report {
+        commit: workspace::commit(),
+        mode,
+        cases: reports,
+    };
     report.write(&dir)?;
     let passed = report.cases.iter().filter(|c| c.pass).count();
     println!(
@@ -156,7 +173,15 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
         // Throughput is measured in a release build only: re-run ourselves optimised.
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let status = std::process::Command::new(cargo)
-            .args(["run", "--quiet", "--release", "--package", "xtask", "--", "bench"])
+            .args([
+                "run",
+                "--quiet",
+                "--release",
+                "--package",
+                "xtask",
+                "--",
+                "bench",
+            ])
             .args(args)
             .current_dir(workspace::root())
             .status()
@@ -174,10 +199,17 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
     }
     let benches: Vec<_> = bench::all_benches()
         .into_iter()
-        .filter(|b| group.as_ref().is_none_or(|g| b.name.starts_with(&format!("{g}/"))))
+        .filter(|b| {
+            group
+                .as_ref()
+                .is_none_or(|g| b.name.starts_with(&format!("{g}/")))
+        })
         .collect();
     if benches.is_empty() {
-        return Err(format!("no benchmark in group '{}'", group.unwrap_or_default()));
+        return Err(format!(
+            "no benchmark in group '{}'",
+            group.unwrap_or_default()
+        ));
     }
     eprintln!("baseline: STREAM-like triad on 1 thread …");
     let baseline = bench::baseline_triad();
@@ -216,7 +248,9 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
     });
     report::write_atomic(
         &dir.join("report.json"),
-        serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?.as_bytes(),
+        serde_json::to_string_pretty(&json)
+            .map_err(|e| e.to_string())?
+            .as_bytes(),
     )?;
     let charts = cases::bench_charts(&figures);
     let mut md = format!(

@@ -38,7 +38,12 @@ pub struct Metric {
 
 impl Metric {
     /// A metric with no pass window yet (it passes when finite).
-    pub fn new(name: impl Into<String>, value: f64, unit: impl Into<String>, source: impl Into<String>) -> Metric {
+    pub fn new(
+        name: impl Into<String>,
+        value: f64,
+        unit: impl Into<String>,
+        source: impl Into<String>,
+    ) -> Metric {
         let mut m = Metric {
             name: name.into(),
             value,
@@ -75,7 +80,12 @@ impl Metric {
 
     /// A figure reported for information only: it always passes when finite, and
     /// says so by having no window.
-    pub fn info(name: impl Into<String>, value: f64, unit: impl Into<String>, source: impl Into<String>) -> Metric {
+    pub fn info(
+        name: impl Into<String>,
+        value: f64,
+        unit: impl Into<String>,
+        source: impl Into<String>,
+    ) -> Metric {
         Metric::new(name, value, unit, source)
     }
 

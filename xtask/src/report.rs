@@ -68,10 +68,22 @@ impl Report {
         );
         let _ = writeln!(s, "| case | result | wall [s] |\n|---|---|---|");
         for c in &self.cases {
-            let _ = writeln!(s, "| `{}` | {} | {:.2} |", c.name, verdict(c.pass), c.wall_s);
+            let _ = writeln!(
+                s,
+                "| `{}` | {} | {:.2} |",
+                c.name,
+                verdict(c.pass),
+                c.wall_s
+            );
         }
         for c in &self.cases {
-            let _ = writeln!(s, "\n## `{}` — {}\n\n{}\n", c.name, verdict(c.pass), c.description);
+            let _ = writeln!(
+                s,
+                "\n## `{}` — {}\n\n{}\n",
+                c.name,
+                verdict(c.pass),
+                c.description
+            );
             if let Some(e) = &c.error {
                 let _ = writeln!(s, "**The case could not run:** {e}\n");
             }
@@ -154,12 +166,15 @@ mod tests {
                 error: None,
                 metrics: vec![
                     Metric::new("order", 1.95, "1", "formula").lower(1.9),
-                    Metric::new("rel-error", 2e-9, "1", "ref").reference(0.0).upper(1e-9),
+                    Metric::new("rel-error", 2e-9, "1", "ref")
+                        .reference(0.0)
+                        .upper(1e-9),
                 ],
                 charts: vec![],
             }],
         };
-        let v: serde_json::Value = serde_json::from_str(&serde_json::to_string(&report).unwrap()).unwrap();
+        let v: serde_json::Value =
+            serde_json::from_str(&serde_json::to_string(&report).unwrap()).unwrap();
         assert_eq!(v["commit"], "abc");
         assert_eq!(v["mode"], "quick");
         let m = &v["cases"][0]["metrics"];

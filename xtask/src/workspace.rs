@@ -46,7 +46,9 @@ pub fn commit() -> String {
         .ok()
         .filter(|o| o.status.success())
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
-    let Some(head) = head else { return "unknown".into() };
+    let Some(head) = head else {
+        return "unknown".into();
+    };
     let dirty = Command::new("git")
         .args(["status", "--porcelain", "--untracked-files=no"])
         .current_dir(root())

@@ -139,7 +139,11 @@ impl Grid {
     ///
     /// Errors when a count is zero or a spacing or coordinate is not a positive finite
     /// number.
-    pub fn new(origin: [Real; 3], cells: [usize; 3], spacing: [Real; 3]) -> Result<Grid, MeshError> {
+    pub fn new(
+        origin: [Real; 3],
+        cells: [usize; 3],
+        spacing: [Real; 3],
+    ) -> Result<Grid, MeshError> {
         for axis in Axis::ALL {
             let a = axis.index();
             if cells[a] == 0 {
@@ -163,11 +167,19 @@ impl Grid {
                 )));
             }
         }
-        Ok(Grid { origin, n: cells, h: spacing })
+        Ok(Grid {
+            origin,
+            n: cells,
+            h: spacing,
+        })
     }
 
     /// A grid covering the box `[origin, origin + size]` with `cells` cells per axis.
-    pub fn from_extent(origin: [Real; 3], size: [Real; 3], cells: [usize; 3]) -> Result<Grid, MeshError> {
+    pub fn from_extent(
+        origin: [Real; 3],
+        size: [Real; 3],
+        cells: [usize; 3],
+    ) -> Result<Grid, MeshError> {
         let mut h = [0.0; 3];
         for a in 0..3 {
             if cells[a] == 0 {
@@ -303,6 +315,20 @@ impl Grid {
             ijk[a] = (s.floor() as usize).min(self.n[a] - 1);
         }
         Some(ijk)
+    }
+
+    /// Every cell `(i, j, k)`, x fastest (the storage order).
+    pub fn cell_indices(&self) -> impl Iterator<Item = [usize; 3]> + use<> {
+        let n = self.n;
+        (0..n[2]).flat_map(move |k| (0..n[1]).flat_map(move |j| (0..n[0]).map(move |i| [i, j, k])))
+    }
+
+    /// Every face normal to `axis` as `(i, j, k)` with the index along `axis` running
+    /// `0..=n` (face `f` is the low face of cell `f`), x fastest.
+    pub fn face_indices(&self, axis: Axis) -> impl Iterator<Item = [usize; 3]> + use<> {
+        let mut n = self.n;
+        n[axis.index()] += 1;
+        (0..n[2]).flat_map(move |k| (0..n[1]).flat_map(move |j| (0..n[0]).map(move |i| [i, j, k])))
     }
 
     /// Whether point `p` lies in the closed domain box.

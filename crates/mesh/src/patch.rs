@@ -42,7 +42,9 @@ impl TimeFunction {
                 }
             }
             TimeFunction::Table(points) => {
-                let Some(first) = points.first() else { return 0.0 };
+                let Some(first) = points.first() else {
+                    return 0.0;
+                };
                 if t <= first.0 {
                     return first.1;
                 }
@@ -77,7 +79,9 @@ impl TimeFunction {
                 finite(*on, "pulse on")?;
                 finite(*off, "pulse off")?;
                 if t1 <= t0 {
-                    return Err(format!("pulse t1 = {t1} is not after t0 = {t0}; expected t0 < t1"));
+                    return Err(format!(
+                        "pulse t1 = {t1} is not after t0 = {t0}; expected t0 < t1"
+                    ));
                 }
                 Ok(())
             }
@@ -164,7 +168,13 @@ impl Patch {
     /// A patch covering the whole of `side`.
     pub fn whole(grid: &Grid, name: impl Into<String>, side: Side, kind: PatchKind) -> Patch {
         let [a, b] = side.axis().others();
-        Patch { name: name.into(), side, lo: [0, 0], hi: [grid.n(a), grid.n(b)], kind }
+        Patch {
+            name: name.into(),
+            side,
+            lo: [0, 0],
+            hi: [grid.n(a), grid.n(b)],
+            kind,
+        }
     }
 
     /// Whether the boundary face at tangential cell indices `t` belongs to the patch.
@@ -197,15 +207,23 @@ pub struct Boundaries {
 impl Boundaries {
     /// Every side a no-slip wall.
     pub fn walls(grid: &Grid) -> Boundaries {
-        Boundaries::new(grid, std::array::from_fn(|_| PatchKind::NoSlipWall), Vec::new())
-            .expect("plain walls are always valid")
+        Boundaries::new(
+            grid,
+            std::array::from_fn(|_| PatchKind::NoSlipWall),
+            Vec::new(),
+        )
+        .expect("plain walls are always valid")
     }
 
     /// Boundaries from a default kind for each side (in [`Side::ALL`] order) and a list
     /// of patches. Errors when a patch lies outside its side, two patches overlap, a
     /// periodic side is not matched by a periodic opposite side, a patch sits on a
-    /// periodic side, or a patch or default is not periodic on a flat axis' side.
-    pub fn new(grid: &Grid, defaults: [PatchKind; 6], patches: Vec<Patch>) -> Result<Boundaries, MeshError> {
+    /// periodic side. The sides of a flat axis take any kind: no stencil reaches them.
+    pub fn new(
+        grid: &Grid,
+        defaults: [PatchKind; 6],
+        patches: Vec<Patch>,
+    ) -> Result<Boundaries, MeshError> {
         let mut lookup: [Vec<Option<u32>>; 6] = Default::default();
         let mut dims = [[0usize; 2]; 6];
         for side in Side::ALL {
@@ -220,8 +238,16 @@ impl Boundaries {
             if periodic != opposite {
                 return Err(MeshError::InvalidBoundary(format!(
                     "side {} is periodic but {} is not; expected both sides of a periodic pair periodic",
-                    if periodic { side.name() } else { side.opposite().name() },
-                    if periodic { side.opposite().name() } else { side.name() },
+                    if periodic {
+                        side.name()
+                    } else {
+                        side.opposite().name()
+                    },
+                    if periodic {
+                        side.opposite().name()
+                    } else {
+                        side.name()
+                    },
                 )));
             }
         }
@@ -244,8 +270,8 @@ impl Boundaries {
                     patch.side.name()
                 )));
             }
-            for t in 0..2 {
-                if patch.lo[t] >= patch.hi[t] || patch.hi[t] > d[t] {
+            for (t, &dt) in d.iter().enumerate() {
+                if patch.lo[t] >= patch.hi[t] || patch.hi[t] > dt {
                     let axis = patch.side.axis().others()[t];
                     return Err(MeshError::InvalidBoundary(format!(
                         "patch '{}' spans cells {}..{} along {} on side {}; expected a non-empty range within 0..{}",
@@ -254,7 +280,7 @@ impl Boundaries {
                         patch.hi[t],
                         axis.name(),
                         patch.side.name(),
-                        d[t]
+                        dt
                     )));
                 }
             }
@@ -278,7 +304,20 @@ impl Boundaries {
                 })?;
             }
         }
-        Ok(Boundaries { defaults, patches, lookup, dims })
+        Ok(Boundaries {
+            defaults,
+            patches,
+            lookup,
+            dims,
+        })
+    }
+
+    /// Whether these boundaries were built for a grid with the cell counts of `grid`.
+    pub fn fits(&self, grid: &Grid) -> bool {
+        Side::ALL.iter().all(|&side| {
+            let [a, b] = side.axis().others();
+            self.dims[side as usize] == [grid.n(a), grid.n(b)]
+        })
     }
 
     /// The patches, in the order given.

@@ -16,7 +16,8 @@ pub fn bench_charts(figures: &[Throughput]) -> Vec<Chart> {
     by_unit
         .into_iter()
         .map(|(unit, figs)| {
-            let mut series: std::collections::BTreeMap<String, Vec<(f64, f64)>> = Default::default();
+            let mut series: std::collections::BTreeMap<String, Vec<(f64, f64)>> =
+                Default::default();
             for f in figs {
                 let kernel = f.name.split(' ').next().unwrap_or(&f.name).to_string();
                 series
@@ -34,7 +35,11 @@ pub fn bench_charts(figures: &[Throughput]) -> Vec<Chart> {
                     .into_iter()
                     .map(|(label, mut points)| {
                         points.sort_by(|a, b| a.0.total_cmp(&b.0));
-                        Series { label, points, line: true }
+                        Series {
+                            label,
+                            points,
+                            line: true,
+                        }
                     })
                     .collect(),
             }
