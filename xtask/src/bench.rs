@@ -25,15 +25,30 @@ pub struct Throughput {
     pub per_baseline: f64,
 }
 
+/// One raw figure of a benchmark run, before thread speed-ups and baselines.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    /// What was run, e.g. `laplacian 2d-256²`.
+    pub name: String,
+    /// Problem size (cells, particles).
+    pub size: f64,
+    /// Work items per second.
+    pub value: f64,
+    /// Unit of `value`.
+    pub unit: &'static str,
+}
+
+/// What a benchmark returns.
+pub type BenchResult = Result<Vec<Figure>, String>;
+
 /// A registered benchmark.
 pub struct BenchCase {
     /// `group/name`, e.g. `mesh/laplacian`.
     pub name: &'static str,
     /// What it measures.
     pub description: &'static str,
-    /// Runs the case with `threads` rayon threads (in a local pool) and returns
-    /// `(name, size, items per second, unit)` figures.
-    pub run: fn(quick: bool) -> Result<Vec<(String, f64, f64, String)>, String>,
+    /// Runs the case (inside a local rayon pool of the thread count being measured).
+    pub run: fn(quick: bool) -> BenchResult,
 }
 
 /// Every registered benchmark.

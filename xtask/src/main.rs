@@ -220,7 +220,13 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
         let mut single: std::collections::HashMap<String, f64> = Default::default();
         for threads in [1usize, 2] {
             let rows = bench::with_threads(threads, || (b.run)(quick))??;
-            for (name, size, value, unit) in rows {
+            for bench::Figure {
+                name,
+                size,
+                value,
+                unit,
+            } in rows
+            {
                 if threads == 1 {
                     single.insert(name.clone(), value);
                 }
@@ -230,7 +236,7 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
                     name: format!("{}: {name}", b.name),
                     threads,
                     value,
-                    unit,
+                    unit: unit.to_string(),
                     size,
                     speedup,
                     per_baseline: value / baseline,

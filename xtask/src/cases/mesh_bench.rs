@@ -3,7 +3,7 @@
 //! and spheres per second of the exact void-fraction overlap on the spout–fluid bed's
 //! grid (5 mm cells, 2.5 mm beads).
 
-use crate::bench::{BenchCase, time_per_call};
+use crate::bench::{BenchCase, BenchResult, Figure, time_per_call};
 use rand::{Rng, SeedableRng};
 use sluice_mesh::{
     Boundaries, CellField, Grid, SolidVolume, StaggeredVector, Vec3, fill_ghosts, laplacian,
@@ -40,7 +40,7 @@ fn grids(quick: bool) -> Vec<(String, [usize; 3])> {
     g
 }
 
-fn laplacian_bench(quick: bool) -> Result<Vec<(String, f64, f64, String)>, String> {
+fn laplacian_bench(quick: bool) -> BenchResult {
     let mut rows = Vec::new();
     for (label, cells) in grids(quick) {
         let grid =
@@ -73,7 +73,7 @@ fn laplacian_bench(quick: bool) -> Result<Vec<(String, f64, f64, String)>, Strin
     Ok(rows)
 }
 
-fn overlap_bench(quick: bool) -> Result<Vec<(String, f64, f64, String)>, String> {
+fn overlap_bench(quick: bool) -> BenchResult {
     // The spout–fluid bed box, 0.15 × 0.015 × 0.75 m at 5 mm, beads of 2.5 mm placed at
     // random in the lower 0.15 m (overlaps between beads do not matter to this kernel).
     let grid = Grid::from_extent([0.0; 3], [0.15, 0.015, 0.75], [30, 3, 150])
