@@ -54,21 +54,21 @@ fn laplacian_bench(quick: bool) -> BenchResult {
         let t = time_per_call(0.3, 10, || {
             laplacian(&phi, &beta, &mut out).expect("same grid");
         });
-        rows.push((
-            format!("laplacian {label}"),
-            n,
-            n / t,
-            "cell-steps/s".to_string(),
-        ));
+        rows.push(Figure {
+            name: format!("laplacian {label}"),
+            size: n,
+            value: n / t,
+            unit: "cell-steps/s",
+        });
         let t = time_per_call(0.3, 10, || {
             fill_ghosts(&mut phi, &walls, 0.0, pressure_bc).expect("same grid");
         });
-        rows.push((
-            format!("ghost-fill {label}"),
-            n,
-            n / t,
-            "cell-steps/s".to_string(),
-        ));
+        rows.push(Figure {
+            name: format!("ghost-fill {label}"),
+            size: n,
+            value: n / t,
+            unit: "cell-steps/s",
+        });
     }
     Ok(rows)
 }
@@ -102,12 +102,12 @@ fn overlap_bench(quick: bool) -> BenchResult {
             sv.compute(&centres, &radii, &mut solid)
                 .expect("valid spheres");
         });
-        rows.push((
-            format!("solid-volume {n} beads"),
-            n as f64,
-            n as f64 / t,
-            "particle-steps/s".to_string(),
-        ));
+        rows.push(Figure {
+            name: format!("solid-volume {n} beads"),
+            size: n as f64,
+            value: n as f64 / t,
+            unit: "particle-steps/s",
+        });
     }
     Ok(rows)
 }
