@@ -149,5 +149,6 @@ pub struct Case {
 pub fn all_cases() -> Vec<Case> {
     let mut cases = Vec::new();
     cases.extend(crate::cases::mesh::cases());
+    cases.extend(crate::cases::dem::cases());
     cases
 }

@@ -18,12 +18,15 @@
 //! assert!(plan.dem.is_none() && plan.coupling.is_none());
 //! ```
 
+mod build;
 mod plan;
+mod simulation;
 
 pub use plan::{
     BYTES_PER_CELL_COUPLING, BYTES_PER_CELL_FLOW, BYTES_PER_CELL_INTERFACE, BYTES_PER_PARTICLE,
     CouplingModel, DemModel, FluidModel, Plan, PlanError, check,
 };
+pub use simulation::{DIAGNOSTICS, Progress, RunError, Simulation};
 pub use sluice_coupling as coupling;
 pub use sluice_dem as dem;
 pub use sluice_io as io;

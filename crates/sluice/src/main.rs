@@ -5,8 +5,9 @@ use std::process::ExitCode;
 const USAGE: &str = "sluice — gas–liquid–solid flow simulation
 
 usage:
+  sluice run SCENE.ron                   run a scene (DEM-only scenes in this release)
   sluice check SCENE.ron [SCENE.ron …]   validate scenes and print what each would model
-  sluice help                          this text";
+  sluice help                            this text";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -28,6 +29,17 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         }
+        Some("run") if args.len() == 2 => match run(&args[1]) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Some("run") => {
+            eprintln!("sluice run needs exactly one scene file\n\n{USAGE}");
+            ExitCode::from(2)
+        }
         Some("check") => {
             eprintln!("sluice check needs at least one scene file\n\n{USAGE}");
             ExitCode::from(2)
@@ -45,4 +57,36 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+fn run(path: &str) -> Result<(), sluice::RunError> {
+    let scene = sluice::io::load_scene(path)?;
+    let mut sim = sluice::Simulation::new(scene, path)?;
+    println!("{}", sim.plan());
+    let dem = sim.dem();
+    println!(
+        "  DEM step  {:.3e} s (stable step {:.3e} s: 0.2 × Rayleigh {:.3e} s, contact time / 25 {:.3e} s)",
+        dem.time_step(),
+        dem.step_limits().stable,
+        dem.step_limits().rayleigh,
+        dem.step_limits().contact
+    );
+    println!("  output    {}", sim.output_dir().display());
+    let n = dem.particles().len() as f64;
+    let start = std::time::Instant::now();
+    sim.run(|p| {
+        println!(
+            "t = {:8.4} / {} s  steps {:9}  KE/particle {:.3e} J  max speed {:.3e} m/s  wall {:7.1} s",
+            p.time, p.end_time, p.steps, p.kinetic_energy_per_particle, p.max_speed, p.wall_s
+        );
+    })?;
+    let wall = start.elapsed().as_secs_f64();
+    let steps = sim.dem().steps() as f64;
+    println!(
+        "done: {} DEM steps in {wall:.1} s, {:.3e} particle-steps/s; ParaView: {}",
+        steps,
+        steps * n / wall,
+        sim.output_dir().join("particles.pvd").display()
+    );
+    Ok(())
 }

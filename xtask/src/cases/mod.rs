@@ -1,5 +1,6 @@
 //! The cases and benchmarks, one module per crate.
 
+pub mod dem;
 pub mod mesh;
 pub mod mesh_bench;
 

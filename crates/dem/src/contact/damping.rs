@@ -1,0 +1,142 @@
+//! Normal damping that gives a chosen restitution e.
+//!
+//! - **Tsuji** (Tsuji, Tanaka & Ishida 1992, Powder Technol. 71:239, eq. 12): for Hertz,
+//!   F_d = −α(e) √(m* k_n) δ^{1/4} v_n with k_n = (4/3) E* √R*. With δ = L x and
+//!   t = T τ, L/T = v₀, T = √(m*/k_n) L^{−1/4}, the impact obeys the parameter-free
+//!   oscillator x″ = −x^{3/2} − α x^{1/4} x′, x(0) = 0, x′(0) = 1, so e depends on α only.
+//!   This module integrates that ODE (classical RK4, step 5·10⁻⁵, end point located by
+//!   linear interpolation) and inverts e(α) by bisection: the *exact* α, not the common
+//!   √5 |ln e|/√(π² + ln² e) approximation. Because the total normal force is clipped at
+//!   zero (no attraction), the contact ends when the force vanishes, and α is solved
+//!   for that ("noattr" column of `refdata/dem_damping_vs_restitution.csv`).
+//! - **Linear dashpot** for the linear spring: F_d = −2ζ √(m* k) v_n,
+//!   ζ = −ln e / √(π² + ln² e) (exact for the unclipped linear oscillator).
+//!
+//! Units: α, ζ dimensionless; the force is in N.
+
+use crate::DemError;
+
+/// The normal damping sub-model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DampingModel {
+    /// No damping (e = 1 whatever the materials say).
+    None,
+    /// Tsuji et al. (1992) Hertzian dashpot with exact α(e).
+    Tsuji,
+    /// Linear viscous dashpot with ζ(e), for the linear spring.
+    LinearViscous,
+}
+
+/// Keywords accepted by [`DampingModel::from_keyword`].
+pub const DAMPING_KEYWORDS: &str = "none, tsuji, linear";
+
+impl DampingModel {
+    /// Builds the model from its keyword.
+    pub fn from_keyword(keyword: &str) -> Result<DampingModel, DemError> {
+        match keyword {
+            "none" => Ok(DampingModel::None),
+            "tsuji" => Ok(DampingModel::Tsuji),
+            "linear" => Ok(DampingModel::LinearViscous),
+            _ => Err(DemError::UnknownKeyword {
+                kind: "damping",
+                keyword: keyword.into(),
+                expected: DAMPING_KEYWORDS,
+            }),
+        }
+    }
+
+    /// The coefficient (α or ζ) that gives restitution `e` ∈ (0, 1].
+    pub fn coefficient(&self, e: f64) -> Result<f64, DemError> {
+        if !(e > 0.0 && e <= 1.0) {
+            return Err(DemError::InvalidParameter {
+                name: "restitution",
+                value: e,
+                reason: "must be in (0, 1]",
+            });
+        }
+        Ok(match self {
+            DampingModel::None => 0.0,
+            DampingModel::Tsuji => tsuji_alpha(e),
+            DampingModel::LinearViscous => linear_zeta(e),
+        })
+    }
+
+    /// Damping coefficient c (N s/m) so that F_d = c δ̇ (δ̇ > 0 approaching):
+    /// α √(m* k) δ^{1/4} (Tsuji) or 2ζ √(m* k) (linear); `k` is the normal stiffness
+    /// constant of [`crate::contact::NormalModel::stiffness`].
+    #[inline]
+    pub fn dashpot(&self, coefficient: f64, m_star: f64, k: f64, delta: f64) -> f64 {
+        match self {
+            DampingModel::None => 0.0,
+            DampingModel::Tsuji => coefficient * (m_star * k).sqrt() * delta.max(0.0).sqrt().sqrt(),
+            DampingModel::LinearViscous => 2.0 * coefficient * (m_star * k).sqrt(),
+        }
+    }
+}
+
+/// ζ(e) = −ln e / √(π² + ln² e) of the linear spring–dashpot.
+pub fn linear_zeta(e: f64) -> f64 {
+    let l = e.ln();
+    -l / (std::f64::consts::PI.powi(2) + l * l).sqrt()
+}
+
+/// Restitution of the dimensionless Tsuji oscillator x″ = −x^{3/2} − α x^{1/4} x′ with the
+/// force clipped at zero: the exit speed over the entry speed.
+pub fn tsuji_restitution(alpha: f64) -> f64 {
+    // Force of the dimensionless oscillator (unclipped).
+    let acc = |x: f64, v: f64| {
+        let xp = x.max(0.0);
+        -(xp * xp.sqrt()) - alpha * xp.sqrt().sqrt() * v
+    };
+    let h = 5e-5;
+    let (mut x, mut v) = (0.0f64, 1.0f64);
+    let mut f_prev = acc(x, v);
+    // The contact lasts about 3.2 time units; 10⁶ steps is a generous bound.
+    for _ in 0..1_000_000 {
+        let (k1x, k1v) = (v, acc(x, v));
+        let (k2x, k2v) = (v + 0.5 * h * k1v, acc(x + 0.5 * h * k1x, v + 0.5 * h * k1v));
+        let (k3x, k3v) = (v + 0.5 * h * k2v, acc(x + 0.5 * h * k2x, v + 0.5 * h * k2v));
+        let (k4x, k4v) = (v + h * k3v, acc(x + h * k3x, v + h * k3v));
+        let xn = x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        let vn = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        let f = acc(xn, vn);
+        if vn < 0.0 && (f >= 0.0 || xn <= 0.0) {
+            // The contact ended inside this step: the force changed sign (clipping) or
+            // the overlap closed. Interpolate the exit speed linearly.
+            let s = if f >= 0.0 && f_prev < 0.0 {
+                -f_prev / (f - f_prev)
+            } else if xn <= 0.0 && x > 0.0 {
+                x / (x - xn)
+            } else {
+                1.0
+            };
+            return -(v + s * (vn - v));
+        }
+        x = xn;
+        v = vn;
+        f_prev = f;
+    }
+    0.0
+}
+
+/// The exact Tsuji α for restitution `e` ∈ (0, 1], by bisection on [`tsuji_restitution`]
+/// (monotone decreasing in α).
+pub fn tsuji_alpha(e: f64) -> f64 {
+    if e >= 1.0 {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    while tsuji_restitution(hi) > e && hi < 1e3 {
+        lo = hi;
+        hi *= 2.0;
+    }
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if tsuji_restitution(mid) > e {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}

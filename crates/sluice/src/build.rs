@@ -1,0 +1,192 @@
+//! Building the components of a run from a scene: today the DEM world (materials,
+//! walls from the domain's sides, particles from the scene's sets).
+
+use crate::RunError;
+use sluice_dem::insert::{Placed, Region, SizeDistribution, Target, insert_random};
+use sluice_dem::{
+    ContactLaw, Material, MaterialTable, ParticleSpec, SubCycling, Vec3, Wall, World, WorldParams,
+};
+use sluice_io::Scene;
+use sluice_io::scene::{Amount, AxisName, DemStep, Diameter, ParticleSet, read_packed_bed};
+use sluice_mesh::{PatchKind, Side};
+
+/// Draws per particle that random insertion may spend before it gives up.
+const INSERT_ATTEMPTS_PER_PARTICLE: usize = 2_000;
+
+/// The DEM world of a scene: Hertz–Mindlin contacts (with rolling resistance where a
+/// material has rolling friction), the scene's materials, a plane wall on every side
+/// of the domain that is a wall for the fluid (its material is the first material of
+/// the scene: scenes do not yet name wall materials), and the particles of every set.
+pub fn dem_world(scene: &Scene) -> Result<World, RunError> {
+    let law = ContactLaw::hertz_mindlin();
+    let materials: Vec<Material> = scene
+        .materials
+        .iter()
+        .map(|m| Material {
+            youngs_modulus: m.youngs_modulus,
+            poisson_ratio: m.poisson_ratio,
+            density: m.density,
+            restitution: m.restitution,
+            sliding_friction: m.sliding_friction,
+            rolling_friction: m.rolling_friction,
+        })
+        .collect();
+    let table =
+        MaterialTable::new(materials, law.damping).map_err(|e| RunError::dem("materials", e))?;
+    let params = WorldParams {
+        gravity: Vec3::from(scene.numerics.gravity),
+        ..WorldParams::default()
+    };
+    let mut world = World::new(table, law, params).map_err(|e| RunError::dem("numerics", e))?;
+
+    let grid = scene.grid()?;
+    let boundaries = scene.boundaries(&grid)?;
+    let lo = Vec3::from(grid.origin());
+    let hi = Vec3::from(grid.max_corner());
+    for side in Side::ALL {
+        let kind = boundaries.default_kind(side);
+        match kind {
+            PatchKind::NoSlipWall | PatchKind::FreeSlipWall => {
+                let a = side.axis().index();
+                let mut point = lo;
+                let mut normal = Vec3::zeros();
+                if side.is_max() {
+                    point[a] = hi[a];
+                    normal[a] = -1.0;
+                } else {
+                    normal[a] = 1.0;
+                }
+                let wall =
+                    Wall::plane(point, normal, 0).map_err(|e| RunError::dem("boundaries", e))?;
+                world
+                    .add_wall(wall)
+                    .map_err(|e| RunError::dem("boundaries", e))?;
+            }
+            PatchKind::Periodic => {
+                return Err(RunError::Unsupported(format!(
+                    "boundaries: side {} is periodic; periodic DEM boundaries are not implemented yet",
+                    side.name()
+                )));
+            }
+            // Open sides: particles may leave through them, which stops the run.
+            PatchKind::VelocityInlet { .. } | PatchKind::PressureOutlet { .. } => {}
+        }
+    }
+
+    let mut placed_so_far: Vec<Placed> = Vec::new();
+    for (n, set) in scene.particles.iter().enumerate() {
+        let key = format!("particles[{n}]");
+        let material = scene
+            .materials
+            .iter()
+            .position(|m| m.name == set.material())
+            .ok_or_else(|| {
+                RunError::Unsupported(format!(
+                    "{key}.material: unknown material '{}'",
+                    set.material()
+                ))
+            })?;
+        let specs: Vec<ParticleSpec> = match set {
+            ParticleSet::Insert {
+                amount,
+                diameter,
+                region,
+                velocity,
+                seed,
+                ..
+            } => {
+                let sizes = match diameter {
+                    Diameter::Fixed(d) => SizeDistribution::Constant(*d),
+                    Diameter::Uniform { min, max } => SizeDistribution::Uniform {
+                        min: *min,
+                        max: *max,
+                    },
+                    Diameter::Normal { mean, std, clip } => {
+                        let (min, max) = clip.unwrap_or((0.01 * mean, mean + 10.0 * std));
+                        SizeDistribution::Normal {
+                            mean: *mean,
+                            std_dev: *std,
+                            min,
+                            max,
+                        }
+                    }
+                    Diameter::Table(t) => SizeDistribution::Table(t.clone()),
+                };
+                let region = match region {
+                    sluice_io::scene::Region::Box { min, max } => Region::Box {
+                        min: Vec3::from(*min),
+                        max: Vec3::from(*max),
+                    },
+                    sluice_io::scene::Region::Cylinder {
+                        base,
+                        axis,
+                        radius,
+                        length,
+                    } => {
+                        if *axis != AxisName::Z {
+                            return Err(RunError::Unsupported(format!(
+                                "{key}.region.axis: insertion cylinders must be vertical (Z) for now; got {axis:?}"
+                            )));
+                        }
+                        Region::Cylinder {
+                            base: Vec3::from(*base),
+                            radius: *radius,
+                            height: *length,
+                        }
+                    }
+                };
+                let (target, count_hint) = match amount {
+                    Amount::Count(c) => (Target::Count(*c), *c),
+                    Amount::VolumeFraction(f) => (Target::VolumeFraction(*f), set.count_estimate()),
+                };
+                let placed = insert_random(
+                    &region,
+                    &sizes,
+                    target,
+                    &placed_so_far,
+                    *seed,
+                    INSERT_ATTEMPTS_PER_PARTICLE * count_hint.max(1),
+                )
+                .map_err(|e| RunError::dem(&key, e))?;
+                placed_so_far.extend_from_slice(&placed);
+                placed
+                    .into_iter()
+                    .map(|(c, r)| ParticleSpec {
+                        velocity: Vec3::from(*velocity),
+                        ..ParticleSpec::at_rest(c, r, material)
+                    })
+                    .collect()
+            }
+            ParticleSet::Packed { file, velocity, .. } => {
+                let path = scene.resolve_path(file);
+                let bed = read_packed_bed(&path).map_err(|e| {
+                    RunError::Unsupported(format!("{key}.file: {}: {e}", path.display()))
+                })?;
+                bed.into_iter()
+                    .map(|p| ParticleSpec {
+                        velocity: Vec3::from(*velocity),
+                        ..ParticleSpec::at_rest(Vec3::from(p.position), 0.5 * p.diameter, material)
+                    })
+                    .collect()
+            }
+            ParticleSet::List { particles, .. } => particles
+                .iter()
+                .map(|p| ParticleSpec {
+                    velocity: Vec3::from(p.velocity),
+                    ..ParticleSpec::at_rest(Vec3::from(p.position), 0.5 * p.diameter, material)
+                })
+                .collect(),
+        };
+        for s in specs {
+            world.add_particle(s).map_err(|e| RunError::dem(&key, e))?;
+        }
+    }
+
+    let limits = world.step_limits();
+    match scene.numerics.dem_dt {
+        DemStep::Auto => world.set_time_step(limits.stable, SubCycling::Refuse),
+        DemStep::Fixed(dt) => world.set_time_step(dt, SubCycling::Refuse),
+    }
+    .map_err(|e| RunError::dem("numerics.dem_dt", e))?;
+    Ok(world)
+}
