@@ -55,6 +55,7 @@ pub struct BenchCase {
 pub fn all_benches() -> Vec<BenchCase> {
     let mut b = Vec::new();
     b.extend(crate::cases::mesh_bench::benches());
+    b.extend(crate::cases::dem_bench::benches());
     b
 }
 

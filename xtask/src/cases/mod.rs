@@ -1,6 +1,7 @@
 //! The cases and benchmarks, one module per crate.
 
 pub mod dem;
+pub mod dem_bench;
 pub mod mesh;
 pub mod mesh_bench;
 
