@@ -1,6 +1,8 @@
 //! Drag laws against published and computed reference figures.
 
-use sluice_coupling::drag::{DragInput, DragLaw, DuPlessisMasliyah, SchillerNaumann, terminal_velocity};
+use sluice_coupling::drag::{
+    DragInput, DragLaw, DuPlessisMasliyah, SchillerNaumann, terminal_velocity,
+};
 
 const G: f64 = 9.81;
 
@@ -20,7 +22,13 @@ fn reference_rows() -> Vec<(String, [f64; 5])> {
 }
 
 fn single(d: f64, rho_f: f64, mu: f64) -> DragInput {
-    DragInput { void_fraction: 1.0, density: rho_f, viscosity: mu, diameter: d, slip: 0.0 }
+    DragInput {
+        void_fraction: 1.0,
+        density: rho_f,
+        viscosity: mu,
+        diameter: d,
+        slip: 0.0,
+    }
 }
 
 #[test]
@@ -54,7 +62,13 @@ fn dilute_limit_is_continuous_and_about_2_37_times_schiller_naumann_at_re_500() 
     let mu = 1.0e-3;
     let (d, rho) = (0.002, 1000.0);
     let slip = 500.0 * mu / (rho * d);
-    let at = |eps: f64| DragInput { void_fraction: eps, density: rho, viscosity: mu, diameter: d, slip };
+    let at = |eps: f64| DragInput {
+        void_fraction: eps,
+        density: rho,
+        viscosity: mu,
+        diameter: d,
+        slip,
+    };
     let dpm1 = DuPlessisMasliyah.coefficient(&at(1.0));
     let dpm = DuPlessisMasliyah.coefficient(&at(1.0 - 1e-9));
     assert!(dpm1.is_finite());

@@ -30,6 +30,7 @@ pub mod error;
 pub mod insert;
 pub mod integrate;
 pub mod material;
+pub mod measure;
 pub mod neighbour;
 pub mod particles;
 pub mod state_io;

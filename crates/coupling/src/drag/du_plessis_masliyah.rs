@@ -40,7 +40,8 @@ impl DuPlessisMasliyah {
         let s23 = s13 * s13;
         let a_solid = 26.8 * eps.powi(3) * s13 / ((1.0 - s13) * (1.0 - s23).powi(2));
         let b = eps * eps / (1.0 - s23).powi(2);
-        a_solid / eps * s.viscosity / (s.diameter * s.diameter) + b * s.density / s.diameter * s.slip
+        a_solid / eps * s.viscosity / (s.diameter * s.diameter)
+            + b * s.density / s.diameter * s.slip
     }
 }
 

@@ -52,7 +52,12 @@ pub trait DragLaw: Send + Sync + std::fmt::Debug {
 /// The steady settling speed of one sphere, where drag balances buoyant weight:
 /// `coefficient(u) · u = V_p (ρ_p − ρ) g`. Found by bisection on `u` in (0, 1e3) m/s;
 /// the drag force of every law here increases monotonically with `u`.
-pub fn terminal_velocity(law: &dyn DragLaw, particle_density: f64, g: f64, mut s: DragInput) -> f64 {
+pub fn terminal_velocity(
+    law: &dyn DragLaw,
+    particle_density: f64,
+    g: f64,
+    mut s: DragInput,
+) -> f64 {
     let vp = std::f64::consts::PI / 6.0 * s.diameter.powi(3);
     let weight = vp * (particle_density - s.density) * g;
     let (mut lo, mut hi) = (0.0f64, 1e3f64);

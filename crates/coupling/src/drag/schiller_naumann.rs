@@ -34,7 +34,11 @@ impl DragLaw for SchillerNaumann {
         let re = s.reynolds();
         if re <= 0.0 {
             // Stokes limit: C_d·Re → 24, force 3π μ d ε·slip.
-            return 3.0 * std::f64::consts::PI * s.viscosity * s.diameter * s.void_fraction.powf(-2.65);
+            return 3.0
+                * std::f64::consts::PI
+                * s.viscosity
+                * s.diameter
+                * s.void_fraction.powf(-2.65);
         }
         let vp = std::f64::consts::PI / 6.0 * s.diameter.powi(3);
         0.75 * Self::cd(re) * s.void_fraction * s.density * s.slip / s.diameter
