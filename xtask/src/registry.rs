@@ -150,5 +150,6 @@ pub fn all_cases() -> Vec<Case> {
     let mut cases = Vec::new();
     cases.extend(crate::cases::mesh::cases());
     cases.extend(crate::cases::dem::cases());
+    cases.extend(crate::cases::fluid::cases());
     cases
 }

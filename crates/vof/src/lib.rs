@@ -1,19 +1,53 @@
 //! # sluice-vof
 //!
-//! Two-phase incompressible flow for sluice: the gas–liquid mixture of Li & Li (2017)
-//! on the staggered grid of [`sluice_mesh`]. This release provides the mixture
-//! properties, equations (4)–(5); interface transport, momentum and the pressure
-//! projection are being built (see the issue tracker).
+//! Incompressible flow for sluice on the staggered grid of [`sluice_mesh`]: the
+//! gas–liquid mixture of Li & Li (2017), equations (4)–(5); the momentum equation (3) in
+//! its volume-averaged form with the fluid fraction ε; and the pressure projection with
+//! faer's conjugate gradients. Interface transport (equations (1)–(2)) follows.
+//!
+//! Layers: [`pressure`] (the Poisson operator, its sparse matrix, Jacobi and multigrid
+//! preconditioners, [`PcgSolver`]) → [`momentum`] (advection, viscous stress) →
+//! [`projection`] (predictor, pressure, correction) → [`timestep`] (limits) →
+//! [`FlowModel`] (one step, no time loop).
 //!
 //! ```
-//! use sluice_vof::{Fluid, Mixture};
+//! use sluice_mesh::{Boundaries, Grid};
+//! use sluice_vof::{Fluid, FlowModel, FlowParams, Forcing, Mixture};
 //! let m = Mixture {
 //!     liquid: Fluid { density: 1000.0, viscosity: 1e-3 },
 //!     gas: Fluid { density: 1.0, viscosity: 1.8e-5 },
 //! };
 //! assert_eq!(m.density(0.5), 500.5);
+//!
+//! // A 2-D box of water at rest under gravity stays at rest, hydrostatic.
+//! let grid = Grid::from_extent([0.0; 3], [0.1, 0.01, 0.1], [16, 1, 16]).unwrap();
+//! let walls = Boundaries::walls(&grid);
+//! let params = FlowParams { gravity: [0.0, 0.0, -9.81], ..FlowParams::default() };
+//! let mut flow = FlowModel::new(&grid, walls, m.liquid, params).unwrap();
+//! let dt = flow.max_dt().min();
+//! let info = flow.step(dt.min(1e-3), &Forcing::default()).unwrap();
+//! assert!(info.max_speed < 1e-9);
+//! let dp = flow.pressure().get(8, 0, 0) - flow.pressure().get(8, 0, 15);
+//! assert!((dp - 1000.0 * 9.81 * 15.0 * 0.1 / 16.0).abs() < 1e-6);
 //! ```
 
-mod mixture;
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
 
+mod error;
+mod flow;
+mod mixture;
+pub mod momentum;
+pub mod pressure;
+pub mod projection;
+pub mod timestep;
+
+pub use error::{FlowError, SolveError};
+pub use flow::{FlowModel, FlowParams, Forcing, StepInfo, VoidFraction};
 pub use mixture::{Fluid, Mixture};
+pub use pressure::{
+    Jacobi, Multigrid, PcgSolver, PoissonMatrix, PoissonOperator, Preconditioner,
+    PreconditionerKind, PressureSolver, SolveInfo, SolveParams,
+};
+pub use timestep::{DtLimit, DtLimits, TimeStepControl};

@@ -50,8 +50,14 @@ mod tests {
     use super::*;
 
     const WATER_AIR: Mixture = Mixture {
-        liquid: Fluid { density: 998.2, viscosity: 1.002e-3 },
-        gas: Fluid { density: 1.205, viscosity: 1.81e-5 },
+        liquid: Fluid {
+            density: 998.2,
+            viscosity: 1.002e-3,
+        },
+        gas: Fluid {
+            density: 1.205,
+            viscosity: 1.81e-5,
+        },
     };
 
     #[test]

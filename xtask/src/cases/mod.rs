@@ -2,6 +2,7 @@
 
 pub mod dem;
 pub mod dem_bench;
+pub mod fluid;
 pub mod mesh;
 pub mod mesh_bench;
 

@@ -1,0 +1,273 @@
+//! Preconditioned conjugate gradients through faer's matrix-free Krylov solver.
+//!
+//! [`faer::matrix_free::conjugate_gradient`] with the stencil [`PoissonOperator`] as the
+//! matrix and a [`Preconditioner`] (Jacobi or multigrid). faer's `InitialGuessStatus::Zero`
+//! leaves the residual uninitialised in 0.24.4, so the solver always passes
+//! `MaybeNonZero` with the warm start (the last pressure). The residual history is
+//! recorded by the preconditioner wrapper, which sees every residual CG forms: the
+//! preconditioner is applied to `r₀` and then to each `r_k` that has not converged.
+
+use std::sync::Mutex;
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::matrix_free::conjugate_gradient::{
+    CgError, CgParams, conjugate_gradient, conjugate_gradient_scratch,
+};
+use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
+use faer::{Mat, MatMut, MatRef, Par};
+use sluice_mesh::{Boundaries, CellField, StaggeredVector};
+
+use super::operator::{column, column_mut};
+use super::{
+    Jacobi, Multigrid, PoissonOperator, PreconditionerKind, PressureSolver, SolveInfo, SolveParams,
+};
+use crate::SolveError;
+
+/// A preconditioner of the pressure operator: one type for every kind.
+#[derive(Debug)]
+pub enum Preconditioner {
+    /// Inverse diagonal.
+    Jacobi(Jacobi),
+    /// Geometric multigrid V-cycle.
+    Multigrid(Multigrid),
+}
+
+impl Preconditioner {
+    /// A preconditioner of `kind` for `op`.
+    pub fn new(kind: PreconditionerKind, op: &PoissonOperator, sweeps: usize) -> Preconditioner {
+        match kind {
+            PreconditionerKind::Jacobi => Preconditioner::Jacobi(Jacobi::new(op.diagonal())),
+            PreconditionerKind::Multigrid => Preconditioner::Multigrid(Multigrid::new(op, sweeps)),
+        }
+    }
+
+    /// Refreshes it from the coefficients of `op`.
+    pub fn refresh(&mut self, op: &PoissonOperator) {
+        match self {
+            Preconditioner::Jacobi(j) => j.refresh(op.diagonal()),
+            Preconditioner::Multigrid(m) => m.refresh(op),
+        }
+    }
+
+    /// `z = M⁻¹ r`.
+    pub fn apply(&self, r: &[f64], z: &mut [f64]) {
+        match self {
+            Preconditioner::Jacobi(j) => j.apply(r, z),
+            Preconditioner::Multigrid(m) => m.apply(r, z),
+        }
+    }
+}
+
+/// The preconditioner as seen by faer, recording the norm of every residual it gets.
+#[derive(Debug)]
+struct Recording<'a> {
+    inner: &'a Preconditioner,
+    n: usize,
+    history: &'a Mutex<Vec<f64>>,
+}
+
+impl LinOp<f64> for Recording<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.n
+    }
+    fn ncols(&self) -> usize {
+        self.n
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _stack: &mut MemStack) {
+        let r = column(rhs);
+        let norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut h = self.history.lock().unwrap_or_else(|e| e.into_inner());
+        if h.len() < h.capacity() {
+            h.push(norm);
+        }
+        drop(h);
+        self.inner.apply(r, column_mut(out));
+    }
+    fn conj_apply(
+        &self,
+        out: MatMut<'_, f64>,
+        rhs: MatRef<'_, f64>,
+        par: Par,
+        stack: &mut MemStack,
+    ) {
+        self.apply(out, rhs, par, stack);
+    }
+}
+
+impl Precond<f64> for Recording<'_> {}
+
+/// Conjugate gradients on the pressure operator with a Jacobi or multigrid preconditioner.
+pub struct PcgSolver {
+    op: PoissonOperator,
+    precond: Preconditioner,
+    params: SolveParams,
+    x: Mat<f64>,
+    b: Mat<f64>,
+    scratch: MemBuffer,
+    history: Mutex<Vec<f64>>,
+}
+
+impl PcgSolver {
+    /// A solver for `op` (its current coefficients) with `params`.
+    pub fn new(op: PoissonOperator, params: SolveParams) -> PcgSolver {
+        let n = op.len();
+        let precond = Preconditioner::new(params.preconditioner, &op, params.smoothing_sweeps);
+        let history = Mutex::new(Vec::with_capacity(params.max_iters + 2));
+        let req = {
+            let rec = Recording {
+                inner: &precond,
+                n,
+                history: &history,
+            };
+            conjugate_gradient_scratch(rec, &op, 1, Par::Seq)
+        };
+        PcgSolver {
+            op,
+            precond,
+            params,
+            x: Mat::zeros(n, 1),
+            b: Mat::zeros(n, 1),
+            scratch: MemBuffer::new(req),
+            history,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &SolveParams {
+        &self.params
+    }
+
+    /// The preconditioner.
+    pub fn preconditioner(&self) -> &Preconditioner {
+        &self.precond
+    }
+
+    /// Solves `A x = b` for vectors in cell order, `x` in/out (warm start). `b` is used
+    /// as given (no mean removal).
+    pub fn solve_system(&mut self, b: &[f64], x: &mut [f64]) -> Result<SolveInfo, SolveError> {
+        column_mut(self.b.as_mut()).copy_from_slice(b);
+        column_mut(self.x.as_mut()).copy_from_slice(x);
+        let info = self.run()?;
+        x.copy_from_slice(column(self.x.as_ref()));
+        Ok(info)
+    }
+
+    fn run(&mut self) -> Result<SolveInfo, SolveError> {
+        let b_norm = self.b.norm_l2();
+        let mut h = self.history.lock().unwrap_or_else(|e| e.into_inner());
+        h.clear();
+        drop(h);
+        let params = CgParams {
+            initial_guess: InitialGuessStatus::MaybeNonZero,
+            rel_tolerance: self.params.rel_tolerance,
+            abs_tolerance: self.params.abs_tolerance,
+            max_iters: self.params.max_iters,
+            ..Default::default()
+        };
+        let rec = Recording {
+            inner: &self.precond,
+            n: self.op.len(),
+            history: &self.history,
+        };
+        let result = conjugate_gradient(
+            self.x.as_mut(),
+            rec,
+            &self.op,
+            self.b.as_ref(),
+            params,
+            |_| {},
+            Par::Seq,
+            MemStack::new(&mut self.scratch),
+        );
+        let scale = if b_norm > 0.0 { 1.0 / b_norm } else { 0.0 };
+        let history = self.history.lock().unwrap_or_else(|e| e.into_inner());
+        let initial_residual = history.first().map_or(0.0, |r| r * scale);
+        match result {
+            Ok(info) => Ok(SolveInfo {
+                iterations: info.iter_count,
+                residual: info.rel_residual,
+                initial_residual,
+            }),
+            Err(CgError::NoConvergence { rel_residual, .. }) => Err(SolveError::NoConvergence {
+                iterations: self.params.max_iters,
+                residual: rel_residual,
+                history: history.iter().map(|r| r * scale).collect(),
+            }),
+            Err(CgError::NonPositiveDefiniteOperator) => {
+                Err(SolveError::NotPositiveDefinite { what: "operator" })
+            }
+            Err(CgError::NonPositiveDefinitePreconditioner) => {
+                Err(SolveError::NotPositiveDefinite {
+                    what: "preconditioner",
+                })
+            }
+        }
+    }
+}
+
+impl std::fmt::Debug for PcgSolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PcgSolver")
+            .field("cells", &self.op.len())
+            .field("params", &self.params)
+            .field("preconditioner", &self.precond)
+            .finish_non_exhaustive()
+    }
+}
+
+impl PressureSolver for PcgSolver {
+    fn refresh(
+        &mut self,
+        beta: &StaggeredVector,
+        boundaries: &Boundaries,
+        t: f64,
+    ) -> Result<(), SolveError> {
+        self.op.refresh(beta, boundaries, t)?;
+        self.precond.refresh(&self.op);
+        Ok(())
+    }
+
+    fn solve(&mut self, rhs: &CellField, p: &mut CellField) -> Result<SolveInfo, SolveError> {
+        rhs.check_same_grid(self.op.grid())?;
+        p.check_same_grid(self.op.grid())?;
+        {
+            let b = column_mut(self.b.as_mut());
+            let x = column_mut(self.x.as_mut());
+            let dir = self.op.dirichlet_rhs();
+            let mut c = 0;
+            rhs.for_each_interior(|_, v| {
+                b[c] = dir[c] - v;
+                c += 1;
+            });
+            let mut c = 0;
+            p.for_each_interior(|_, v| {
+                x[c] = v;
+                c += 1;
+            });
+            if self.op.is_closed() {
+                let mean = b.iter().sum::<f64>() / b.len() as f64;
+                b.iter_mut().for_each(|v| *v -= mean);
+            }
+        }
+        let info = self.run()?;
+        let x = column_mut(self.x.as_mut());
+        if self.op.is_closed() {
+            let mean = x.iter().sum::<f64>() / x.len() as f64;
+            x.iter_mut().for_each(|v| *v -= mean);
+        }
+        let x: &[f64] = x;
+        let n = self.op.grid().cells()[0];
+        p.par_for_each_interior_mut(|[i, j, k], v| {
+            let g = self.op.grid();
+            *v = x[i as usize + n * (j as usize + g.cells()[1] * k as usize)];
+        });
+        Ok(info)
+    }
+
+    fn operator(&self) -> &PoissonOperator {
+        &self.op
+    }
+}

@@ -1,0 +1,381 @@
+//! The pressure operator as a matrix-free 7-point stencil on the interior cells.
+//!
+//! With face conductances `β_f` (m³ kg⁻¹ for `β = ε/ρ`), the discrete operator is
+//!
+//! `(A p)_c = Σ_a Σ_{f ∈ {lo, hi}} w_f (p_c − p_nb(f))`,
+//!
+//! the negative of the finite-volume `∇·(β∇p)`, so that `A` is symmetric positive
+//! (semi-)definite and conjugate gradients apply. The weights are `w_f = β_f / h_a²` on
+//! interior and periodic faces; on a boundary face with a Dirichlet pressure (a pressure
+//! outlet) the ghost value `2p_b − p_c` makes the face contribute `2β_f/h_a²` to the
+//! diagonal and `2β_f p_b/h_a²` to the right-hand side; walls and inlets (zero normal
+//! gradient, their normal velocity is prescribed) contribute nothing. The weight of a face
+//! depends only on the face, so `A` is symmetric in every pair of cells. Flat axes carry
+//! no faces.
+//!
+//! Vectors are the interior cells in the grid's storage order (x fastest); the operator
+//! is applied in parallel over z-slabs, each output computed independently, so the
+//! result does not depend on the number of threads.
+
+use rayon::prelude::*;
+
+/// Cells below which a kernel runs on the calling thread: rayon's per-call cost (µs)
+/// exceeds the work of a small multigrid level. Each output is computed the same way
+/// either way, so results do not change.
+pub(crate) const SERIAL_CELLS: usize = 16384;
+
+/// The minimum number of slabs per rayon task for slabs of `slab` cells.
+#[inline]
+pub(crate) fn min_slabs(slab: usize) -> usize {
+    SERIAL_CELLS.div_ceil(slab.max(1))
+}
+
+/// Face conductances of one grid level: per axis a flat array over the faces normal to
+/// it (`n_a + 1` along the axis, x fastest); boundary faces hold `β` where the pressure
+/// is Dirichlet and 0 where it is not.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Conductance {
+    pub n: [usize; 3],
+    pub h: [f64; 3],
+    pub active: [bool; 3],
+    pub periodic: [bool; 3],
+    pub beta: [Vec<f64>; 3],
+}
+
+impl Conductance {
+    /// Face dims along `a`.
+    pub fn face_dims(n: [usize; 3], a: usize) -> [usize; 3] {
+        let mut d = n;
+        d[a] += 1;
+        d
+    }
+
+    /// Linear face index.
+    #[inline]
+    pub fn face(n: [usize; 3], a: usize, ijk: [usize; 3]) -> usize {
+        let d = Self::face_dims(n, a);
+        ijk[0] + d[0] * (ijk[1] + d[1] * ijk[2])
+    }
+
+    /// Whether every active axis can be halved (even, at least 4 cells).
+    pub fn can_coarsen(&self) -> bool {
+        (0..3).all(|a| !self.active[a] || (self.n[a] % 2 == 0 && self.n[a] >= 4))
+            && self.n.iter().product::<usize>() > 64
+    }
+
+    /// The conductances of the grid with every active axis halved: each coarse face
+    /// takes the mean of the fine faces it covers (face averaging).
+    pub fn coarsen(&self) -> Conductance {
+        let f = |a: usize, v: usize| if self.active[a] { v / 2 } else { v };
+        let n = [f(0, self.n[0]), f(1, self.n[1]), f(2, self.n[2])];
+        let h = [0, 1, 2].map(|a| {
+            if self.active[a] {
+                2.0 * self.h[a]
+            } else {
+                self.h[a]
+            }
+        });
+        let beta = [0, 1, 2].map(|a| {
+            if self.active[a] {
+                let d = Self::face_dims(n, a);
+                vec![0.0; d[0] * d[1] * d[2]]
+            } else {
+                Vec::new()
+            }
+        });
+        let mut out = Conductance {
+            n,
+            h,
+            active: self.active,
+            periodic: self.periodic,
+            beta,
+        };
+        self.coarsen_into(&mut out);
+        out
+    }
+
+    /// Face averaging into the storage of a coarse level made by [`Conductance::coarsen`]
+    /// (no allocation).
+    pub fn coarsen_into(&self, coarse: &mut Conductance) {
+        let n = coarse.n;
+        for a in 0..3 {
+            if !self.active[a] {
+                continue;
+            }
+            let d = Self::face_dims(n, a);
+            let mut tang = [0usize; 2];
+            let mut nt = 0;
+            for b in 0..3 {
+                if b != a && self.active[b] {
+                    tang[nt] = b;
+                    nt += 1;
+                }
+            }
+            let children = 1usize << nt;
+            let out = &mut coarse.beta[a];
+            for k in 0..d[2] {
+                for j in 0..d[1] {
+                    for i in 0..d[0] {
+                        let c = [i, j, k];
+                        let mut base = c;
+                        for b in 0..3 {
+                            if self.active[b] {
+                                base[b] = 2 * c[b];
+                            }
+                        }
+                        let mut s = 0.0;
+                        for m in 0..children {
+                            let mut fi = base;
+                            for (t, &b) in tang[..nt].iter().enumerate() {
+                                fi[b] += (m >> t) & 1;
+                            }
+                            s += self.beta[a][Self::face(self.n, a, fi)];
+                        }
+                        out[Self::face(n, a, c)] = s / children as f64;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The assembled weights of one level: per cell the diagonal and, per active axis, the
+/// weights to the low and high neighbours (0 where there is none).
+#[derive(Clone, Debug)]
+pub(crate) struct Stencil {
+    pub n: [usize; 3],
+    pub active: [bool; 3],
+    pub periodic: [bool; 3],
+    pub diag: Vec<f64>,
+    pub lo: [Vec<f64>; 3],
+    pub hi: [Vec<f64>; 3],
+    /// Whether no face carries a Dirichlet pressure: `A` is singular with the constants as
+    /// its null space.
+    pub closed: bool,
+}
+
+impl Stencil {
+    /// Allocates a stencil for `n` cells.
+    pub fn new(n: [usize; 3], active: [bool; 3], periodic: [bool; 3]) -> Stencil {
+        let len = n[0] * n[1] * n[2];
+        let arr = |a: usize| {
+            if active[a] {
+                vec![0.0; len]
+            } else {
+                Vec::new()
+            }
+        };
+        Stencil {
+            n,
+            active,
+            periodic,
+            diag: vec![0.0; len],
+            lo: [arr(0), arr(1), arr(2)],
+            hi: [arr(0), arr(1), arr(2)],
+            closed: true,
+        }
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.diag.len()
+    }
+
+    /// Refreshes the weights from conductances (no allocation).
+    pub fn refresh(&mut self, c: &Conductance) {
+        debug_assert_eq!(c.n, self.n);
+        let n = self.n;
+        self.diag.fill(0.0);
+        let mut closed = true;
+        for a in 0..3 {
+            if !self.active[a] {
+                continue;
+            }
+            let inv_h2 = 1.0 / (c.h[a] * c.h[a]);
+            let periodic = self.periodic[a];
+            for k in 0..n[2] {
+                for j in 0..n[1] {
+                    for i in 0..n[0] {
+                        let ijk = [i, j, k];
+                        let cell = i + n[0] * (j + n[1] * k);
+                        let mut up = ijk;
+                        up[a] += 1;
+                        let blo = c.beta[a][Conductance::face(n, a, ijk)];
+                        let mut bhi = c.beta[a][Conductance::face(n, a, up)];
+                        if periodic && up[a] == n[a] {
+                            let mut zero = ijk;
+                            zero[a] = 0;
+                            bhi = c.beta[a][Conductance::face(n, a, zero)];
+                        }
+                        let boundary_lo = ijk[a] == 0 && !periodic;
+                        let boundary_hi = up[a] == n[a] && !periodic;
+                        let (wl, dl) = if boundary_lo {
+                            (0.0, 2.0 * blo * inv_h2)
+                        } else {
+                            (blo * inv_h2, blo * inv_h2)
+                        };
+                        let (wh, dh) = if boundary_hi {
+                            (0.0, 2.0 * bhi * inv_h2)
+                        } else {
+                            (bhi * inv_h2, bhi * inv_h2)
+                        };
+                        if (boundary_lo && blo != 0.0) || (boundary_hi && bhi != 0.0) {
+                            closed = false;
+                        }
+                        self.lo[a][cell] = wl;
+                        self.hi[a][cell] = wh;
+                        self.diag[cell] += dl + dh;
+                    }
+                }
+            }
+        }
+        self.closed = closed;
+    }
+
+    /// Index offsets of the low and high neighbour of line position `s` along an axis of
+    /// `n` samples and stride `st` (wrapping when periodic; 0 where there is no
+    /// neighbour, whose weight is 0).
+    #[inline]
+    fn neighbours(s: usize, n: usize, st: usize, periodic: bool) -> (isize, isize) {
+        let st = st as isize;
+        let lo = if s > 0 {
+            -st
+        } else if periodic {
+            (n as isize - 1) * st
+        } else {
+            0
+        };
+        let hi = if s + 1 < n {
+            st
+        } else if periodic {
+            -(n as isize - 1) * st
+        } else {
+            0
+        };
+        (lo, hi)
+    }
+
+    /// `Σ_nb w_nb x_nb` at `cell` (the off-diagonal part, sign flipped).
+    #[inline]
+    pub fn off_sum(&self, x: &[f64], cell: usize, ijk: [usize; 3]) -> f64 {
+        let n = self.n;
+        let strides = [1, n[0], n[0] * n[1]];
+        let mut s = 0.0;
+        for a in 0..3 {
+            if !self.active[a] {
+                continue;
+            }
+            let (lo, hi) = Self::neighbours(ijk[a], n[a], strides[a], self.periodic[a]);
+            let c = cell as isize;
+            s += self.lo[a][cell] * x[(c + lo) as usize] + self.hi[a][cell] * x[(c + hi) as usize];
+        }
+        s
+    }
+
+    /// `y = A x`, in parallel over z-slabs.
+    pub fn apply(&self, x: &[f64], y: &mut [f64]) {
+        let n = self.n;
+        let slab = n[0] * n[1];
+        y.par_chunks_mut(slab)
+            .with_min_len(min_slabs(slab))
+            .enumerate()
+            .for_each(|(k, ys)| {
+                for j in 0..n[1] {
+                    for i in 0..n[0] {
+                        let local = i + n[0] * j;
+                        let cell = local + slab * k;
+                        ys[local] = self.diag[cell] * x[cell] - self.off_sum(x, cell, [i, j, k]);
+                    }
+                }
+            });
+    }
+
+    /// `y = b − A x`, in parallel over z-slabs.
+    pub fn residual(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+        let n = self.n;
+        let slab = n[0] * n[1];
+        y.par_chunks_mut(slab)
+            .with_min_len(min_slabs(slab))
+            .enumerate()
+            .for_each(|(k, ys)| {
+                for j in 0..n[1] {
+                    for i in 0..n[0] {
+                        let local = i + n[0] * j;
+                        let cell = local + slab * k;
+                        ys[local] = b[cell]
+                            - (self.diag[cell] * x[cell] - self.off_sum(x, cell, [i, j, k]));
+                    }
+                }
+            });
+    }
+
+    /// One red–black Gauss–Seidel half sweep over the cells of `colour` (`(i+j+k) % 2`):
+    /// new values go to `tmp` then back to `x`, so the update reads only the other colour
+    /// and is the same for any thread count.
+    pub fn gauss_seidel_colour(&self, b: &[f64], x: &mut [f64], tmp: &mut [f64], colour: usize) {
+        let n = self.n;
+        let slab = n[0] * n[1];
+        {
+            let xr: &[f64] = x;
+            tmp.par_chunks_mut(slab)
+                .with_min_len(min_slabs(slab))
+                .enumerate()
+                .for_each(|(k, ts)| {
+                    for j in 0..n[1] {
+                        let start = (colour + j + k) % 2;
+                        for i in (start..n[0]).step_by(2) {
+                            let local = i + n[0] * j;
+                            let cell = local + slab * k;
+                            let d = self.diag[cell];
+                            ts[local] = if d > 0.0 {
+                                (b[cell] + self.off_sum(xr, cell, [i, j, k])) / d
+                            } else {
+                                0.0
+                            };
+                        }
+                    }
+                });
+        }
+        x.par_chunks_mut(slab)
+            .zip(tmp.par_chunks(slab))
+            .with_min_len(min_slabs(slab))
+            .enumerate()
+            .for_each(|(k, (xs, ts))| {
+                for j in 0..n[1] {
+                    let start = (colour + j + k) % 2;
+                    for i in (start..n[0]).step_by(2) {
+                        let local = i + n[0] * j;
+                        xs[local] = ts[local];
+                    }
+                }
+            });
+    }
+
+    /// Calls `f(row, col, value)` for the diagonal then the neighbours of every cell, in
+    /// cell order (neighbours across interior and periodic faces only).
+    pub fn for_each_entry(&self, mut f: impl FnMut(usize, usize, f64)) {
+        let n = self.n;
+        let strides = [1, n[0], n[0] * n[1]];
+        for k in 0..n[2] {
+            for j in 0..n[1] {
+                for i in 0..n[0] {
+                    let ijk = [i, j, k];
+                    let cell = i + n[0] * (j + n[1] * k);
+                    f(cell, cell, self.diag[cell]);
+                    for a in 0..3 {
+                        if !self.active[a] {
+                            continue;
+                        }
+                        let (lo, hi) = Self::neighbours(ijk[a], n[a], strides[a], self.periodic[a]);
+                        if ijk[a] > 0 || self.periodic[a] {
+                            f(cell, (cell as isize + lo) as usize, -self.lo[a][cell]);
+                        }
+                        if ijk[a] + 1 < n[a] || self.periodic[a] {
+                            f(cell, (cell as isize + hi) as usize, -self.hi[a][cell]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

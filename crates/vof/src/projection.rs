@@ -1,0 +1,238 @@
+//! The projection step (Chorin 1968; in its volume-averaged, semi-implicit-drag form).
+//!
+//! With the face fluid fraction ε_f, face density ρ_f, an implicit momentum coefficient
+//! `K_f ≥ 0` (kg m⁻³ s⁻¹, a drag `−K u` supplied by the coupling) and the explicit terms
+//! `R = −ρ_f ∇·(εuu)_a + ε_f ∇·τ + ρ_f g_a + F_a` of equation (3) at time `n`:
+//!
+//! 1. predictor: `(ε_f^{n+1} + Δt K_f/ρ_f) u* = ε_f^n u^n + Δt R/ρ_f`;
+//! 2. pressure: `∇·(β ∇p) = (∇·(ε_f^{n+1} u*) − S)/Δt`, `β = ε_f² / (ρ_f ε_f + Δt K_f)`,
+//!    `S = −(ε^{n+1} − ε^n)/Δt` from the fluid continuity `∂ε/∂t + ∇·(εu) = 0`;
+//! 3. correction: `u^{n+1} = u* − Δt (β/ε_f) ∇p`, so that `∇·(ε_f u^{n+1}) = S` to the
+//!    solver tolerance.
+//!
+//! Without particles ε = 1, `K = 0`, `S = 0` and `β = 1/ρ_f`: the classical projection.
+//! Only the unknown faces are updated: interior faces, periodic faces and the faces of
+//! pressure outlets; walls and inlets keep the normal velocity of their ghost fill.
+//! Forward Euler in time (first order), which suits the steady and slowly varying flows
+//! of the target scenes; the pressure gradient and `ρ g` sit on the same faces
+//! (balanced: a fluid at rest stays at rest).
+
+use sluice_mesh::{
+    Axis, Boundaries, FaceLocation, FaceVelocity, Field, PatchKind, Side, StaggeredVector,
+};
+
+/// Marks the unknown faces of each component: 1 on interior faces, on face 0 of a
+/// periodic axis and on pressure-outlet faces; 0 on walls, inlets and flat components.
+pub fn unknown_faces(boundaries: &Boundaries, mask: &mut StaggeredVector) {
+    unknown_axis(boundaries, &mut mask.x);
+    unknown_axis(boundaries, &mut mask.y);
+    unknown_axis(boundaries, &mut mask.z);
+}
+
+fn unknown_axis<L: FaceLocation>(boundaries: &Boundaries, mask: &mut Field<L>) {
+    let axis = L::AXIS;
+    let a = axis.index();
+    let grid = mask.grid().clone();
+    mask.fill(0.0);
+    if !grid.is_active(axis) {
+        return;
+    }
+    let n = grid.n(axis) as isize;
+    let periodic = boundaries.is_periodic_axis(axis);
+    let [ub, vb] = axis.others();
+    mask.par_set_interior(|ijk| {
+        let s = ijk[a];
+        if s > 0 && s < n {
+            return 1.0;
+        }
+        if periodic {
+            return if s == 0 { 1.0 } else { 0.0 };
+        }
+        let side = Side::new(axis, s == n);
+        let t = [ijk[ub.index()] as usize, ijk[vb.index()] as usize];
+        match boundaries.kind_at(side, t) {
+            PatchKind::PressureOutlet { .. } => 1.0,
+            _ => 0.0,
+        }
+    });
+}
+
+/// Inputs of the predictor on the faces.
+pub struct PredictorTerms<'a> {
+    /// `∇·(εuu)` (m s⁻²).
+    pub advection: &'a FaceVelocity,
+    /// `∇·τ` (N m⁻³).
+    pub viscous: &'a FaceVelocity,
+    /// Face density ρ_f (kg m⁻³).
+    pub density: &'a StaggeredVector,
+    /// Gravity (m s⁻²).
+    pub gravity: [f64; 3],
+    /// External force per unit volume (N m⁻³).
+    pub source: Option<&'a StaggeredVector>,
+    /// Implicit coefficient `K_f` (kg m⁻³ s⁻¹).
+    pub implicit: Option<&'a StaggeredVector>,
+    /// Face fluid fraction at `n` and `n + 1`.
+    pub eps: Option<(&'a StaggeredVector, &'a StaggeredVector)>,
+    /// Unknown-face mask from [`unknown_faces`].
+    pub mask: &'a StaggeredVector,
+}
+
+/// Step 1: `u*` on the unknown faces from `u` (other faces are copied).
+pub fn predict(u: &FaceVelocity, terms: &PredictorTerms<'_>, dt: f64, star: &mut FaceVelocity) {
+    predict_axis(&u.x, terms, dt, &mut star.x, |v| &v.x);
+    predict_axis(&u.y, terms, dt, &mut star.y, |v| &v.y);
+    predict_axis(&u.z, terms, dt, &mut star.z, |v| &v.z);
+}
+
+fn predict_axis<L: FaceLocation>(
+    u: &Field<L>,
+    t: &PredictorTerms<'_>,
+    dt: f64,
+    star: &mut Field<L>,
+    pick: impl Fn(&StaggeredVector) -> &Field<L> + Sync,
+) {
+    let a = L::AXIS.index();
+    let (adv, visc, rho, mask) = (
+        pick(t.advection),
+        pick(t.viscous),
+        pick(t.density),
+        pick(t.mask),
+    );
+    let src = t.source.map(&pick);
+    let imp = t.implicit.map(&pick);
+    let eps = t.eps.map(|(o, n)| (pick(o), pick(n)));
+    let g = t.gravity[a];
+    star.copy_from(u).expect("same grid");
+    star.par_set_interior(|[i, j, k]| {
+        let un = u.get(i, j, k);
+        if mask.get(i, j, k) == 0.0 {
+            return un;
+        }
+        let r = rho.get(i, j, k);
+        let (e_old, e_new) = eps.map_or((1.0, 1.0), |(o, n)| (o.get(i, j, k), n.get(i, j, k)));
+        let mut rhs = -r * adv.get(i, j, k) + e_old * visc.get(i, j, k) + r * g;
+        if let Some(s) = src {
+            rhs += s.get(i, j, k);
+        }
+        let kf = imp.map_or(0.0, |f| f.get(i, j, k));
+        (e_old * un + dt * rhs / r) / (e_new + dt * kf / r)
+    });
+}
+
+/// The pressure coefficient `β = ε_f² / (ρ_f ε_f + Δt K_f)` on every face.
+pub fn pressure_coefficient(
+    density: &StaggeredVector,
+    implicit: Option<&StaggeredVector>,
+    eps_new: Option<&StaggeredVector>,
+    dt: f64,
+    beta: &mut StaggeredVector,
+) {
+    coefficient_axis(
+        &density.x,
+        implicit.map(|f| &f.x),
+        eps_new.map(|f| &f.x),
+        dt,
+        &mut beta.x,
+    );
+    coefficient_axis(
+        &density.y,
+        implicit.map(|f| &f.y),
+        eps_new.map(|f| &f.y),
+        dt,
+        &mut beta.y,
+    );
+    coefficient_axis(
+        &density.z,
+        implicit.map(|f| &f.z),
+        eps_new.map(|f| &f.z),
+        dt,
+        &mut beta.z,
+    );
+}
+
+fn coefficient_axis<L: FaceLocation>(
+    rho: &Field<L>,
+    imp: Option<&Field<L>>,
+    eps: Option<&Field<L>>,
+    dt: f64,
+    beta: &mut Field<L>,
+) {
+    beta.par_set_interior(|[i, j, k]| {
+        let e = eps.map_or(1.0, |f| f.get(i, j, k));
+        let kf = imp.map_or(0.0, |f| f.get(i, j, k));
+        e * e / (rho.get(i, j, k) * e + dt * kf)
+    });
+}
+
+/// Step 3: `u = u* − Δt (β/ε_f) ∇p` on the unknown faces, `grad` the face gradient of
+/// the ghost-filled pressure.
+pub fn correct(
+    star: &FaceVelocity,
+    grad: &StaggeredVector,
+    beta: &StaggeredVector,
+    eps_new: Option<&StaggeredVector>,
+    mask: &StaggeredVector,
+    dt: f64,
+    u: &mut FaceVelocity,
+) {
+    for axis in Axis::ALL {
+        match axis {
+            Axis::X => correct_axis(
+                &star.x,
+                &grad.x,
+                &beta.x,
+                eps_new.map(|e| &e.x),
+                &mask.x,
+                dt,
+                &mut u.x,
+            ),
+            Axis::Y => correct_axis(
+                &star.y,
+                &grad.y,
+                &beta.y,
+                eps_new.map(|e| &e.y),
+                &mask.y,
+                dt,
+                &mut u.y,
+            ),
+            Axis::Z => correct_axis(
+                &star.z,
+                &grad.z,
+                &beta.z,
+                eps_new.map(|e| &e.z),
+                &mask.z,
+                dt,
+                &mut u.z,
+            ),
+        }
+    }
+}
+
+fn correct_axis<L: FaceLocation>(
+    star: &Field<L>,
+    grad: &Field<L>,
+    beta: &Field<L>,
+    eps: Option<&Field<L>>,
+    mask: &Field<L>,
+    dt: f64,
+    u: &mut Field<L>,
+) {
+    u.par_set_interior(|[i, j, k]| {
+        let s = star.get(i, j, k);
+        if mask.get(i, j, k) == 0.0 {
+            return s;
+        }
+        let e = eps.map_or(1.0, |f| f.get(i, j, k));
+        s - dt * beta.get(i, j, k) / e * grad.get(i, j, k)
+    });
+}
+
+/// `φ = ε_f u` on every face (the volume flux per unit area, m s⁻¹).
+pub fn face_flux(u: &FaceVelocity, eps: &StaggeredVector, out: &mut FaceVelocity) {
+    out.x
+        .par_set_interior(|[i, j, k]| eps.x.get(i, j, k) * u.x.get(i, j, k));
+    out.y
+        .par_set_interior(|[i, j, k]| eps.y.get(i, j, k) * u.y.get(i, j, k));
+    out.z
+        .par_set_interior(|[i, j, k]| eps.z.get(i, j, k) * u.z.get(i, j, k));
+}
