@@ -68,6 +68,7 @@ pub fn disk_rectangle_area(rho: f64, x0: f64, x1: f64, y0: f64, y1: f64) -> f64 
     area.max(0.0)
 }
 
+#[allow(clippy::excessive_precision)] // tabulated to 19 digits
 const GL8: [(f64, f64); 8] = [
     (-0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
     (-0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
@@ -139,7 +140,7 @@ pub fn sphere_box_volume(c: &Vec3, r: f64, lo: &Vec3, hi: &Vec3) -> f64 {
 /// Solid volume fraction of spheres (centres, radii) inside the box [lo, hi] (1).
 pub fn solid_fraction_in_box(centres: &[Vec3], radii: &[f64], lo: &Vec3, hi: &Vec3) -> f64 {
     let vol: f64 = (hi - lo).iter().product();
-    if !(vol > 0.0) {
+    if !(vol.is_finite() && vol > 0.0) {
         return 0.0;
     }
     let solid: f64 = centres

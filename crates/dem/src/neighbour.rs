@@ -117,7 +117,6 @@ impl CellGrid {
 pub struct NeighbourList {
     skin: f64,
     pub(crate) offsets: Vec<u32>,
-    pub(crate) owner: Vec<u32>,
     pub(crate) partner: Vec<u32>,
     pub(crate) history: Vec<Vec3>,
     pub(crate) t_offsets: Vec<u32>,
@@ -162,10 +161,11 @@ impl NeighbourList {
 
     /// The listed pairs as (owner index, partner index).
     pub fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        self.owner
-            .iter()
-            .zip(&self.partner)
-            .map(|(&i, &j)| (i as usize, j as usize))
+        self.offsets.windows(2).enumerate().flat_map(move |(i, w)| {
+            self.partner[w[0] as usize..w[1] as usize]
+                .iter()
+                .map(move |&j| (i, j as usize))
+        })
     }
 
     /// The tangential spring of each listed pair, aligned with [`NeighbourList::pairs`] (m).
@@ -233,15 +233,10 @@ impl NeighbourList {
         self.offsets.push(0);
         let total: usize = chunks.iter().map(|c| c.1.len()).sum();
         self.partner.reserve(total);
-        self.owner.clear();
-        self.owner.reserve(total);
-        let mut i = 0u32;
         for (counts, partners) in &chunks {
             for &c in counts {
                 let last = *self.offsets.last().unwrap_or(&0);
                 self.offsets.push(last + c);
-                self.owner.extend(std::iter::repeat_n(i, c as usize));
-                i += 1;
             }
             self.partner.extend_from_slice(partners);
         }
@@ -291,7 +286,6 @@ impl NeighbourList {
     /// Heap bytes held (entries, history, transpose, reference positions, grid).
     pub fn memory_bytes(&self) -> usize {
         (self.offsets.capacity()
-            + self.owner.capacity()
             + self.partner.capacity()
             + self.t_offsets.capacity()
             + self.t_entries.capacity())

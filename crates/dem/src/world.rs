@@ -4,9 +4,11 @@
 //! 1. half kick with the forces of the previous step; 2. drift, walls translate;
 //! 3. rebuild the neighbour and wall lists if some particle moved more than half the skin
 //!    (re-sorting the storage by cell every `resort_interval` rebuilds); 4. contact forces:
-//!    every listed pair is evaluated in parallel into a per-pair buffer, then each particle
-//!    gathers its pairs in a fixed order (so 1 and N threads give bitwise the same result),
-//!    then walls; 5. half kick; 6. non-finite check.
+//!    every listed pair is evaluated once, in parallel by fixed chunks of owner rows: the
+//!    owner sums its share in entry order, the partner's share of each *contact* is stored
+//!    in the chunk's buffer; then each particle adds its partner shares in the fixed order
+//!    of the transposed index (so 1 and N threads give bitwise the same result), then
+//!    walls; 5. half kick; 6. non-finite check.
 //!
 //! A requested step above the stable one ([`crate::timestep`]) is refused, or split into
 //! sub-steps when [`SubCycling::Allow`] is given; external forces are held over sub-steps.
@@ -63,12 +65,19 @@ impl Default for WorldParams {
     }
 }
 
+/// The share of a contact that goes to the second body of a pair (the partner of a
+/// particle pair): the force on the *first* body (subtracted) and the torque on the second.
+/// Also the force and torque of a wall contact on its particle.
 #[derive(Clone, Copy, Debug, Default)]
-struct PairForce {
+struct PartnerForce {
     force: Vec3,
-    torque_i: Vec3,
-    torque_j: Vec3,
+    torque: Vec3,
 }
+
+/// Owner rows per chunk of the force pass (fixed, so the result is thread-independent).
+const ROWS: usize = MIN_LEN;
+/// `pair_slot` of a listed pair that is not in contact.
+const NO_CONTACT: u32 = u32::MAX;
 
 /// A DEM simulation.
 #[derive(Clone, Debug)]
@@ -81,8 +90,11 @@ pub struct World {
     nlist: NeighbourList,
     wlists: WallLists,
     wall_disp_at_build: Vec<Vec3>,
-    pair_buf: Vec<PairForce>,
-    wall_buf: Vec<PairForce>,
+    /// Partner shares of the contacts, one buffer per chunk of `ROWS` owner rows.
+    pair_bufs: Vec<Vec<PartnerForce>>,
+    /// Per listed pair: its index in its chunk's buffer, or `NO_CONTACT`.
+    pair_slot: Vec<u32>,
+    wall_buf: Vec<PartnerForce>,
     dt: f64,
     substeps: usize,
     sub_cycling: SubCycling,
@@ -140,7 +152,8 @@ impl World {
             nlist: NeighbourList::new(0.0),
             wlists: WallLists::default(),
             wall_disp_at_build: Vec::new(),
-            pair_buf: Vec::new(),
+            pair_bufs: Vec::new(),
+            pair_slot: Vec::new(),
             wall_buf: Vec::new(),
             dt: 0.0,
             substeps: 1,
@@ -572,9 +585,27 @@ impl World {
     fn compute_forces(&mut self, h: f64) {
         let law = self.law;
         let mats = &self.materials;
-        let p = &self.particles;
+        let p = &mut self.particles;
         let nl = &mut self.nlist;
-        self.pair_buf.resize(nl.partner.len(), PairForce::default());
+        let n = p.len();
+        let n_chunks = n.div_ceil(ROWS);
+        self.pair_bufs.resize_with(n_chunks, Vec::new);
+        self.pair_slot.resize(nl.partner.len(), NO_CONTACT);
+        // The entries of each chunk of rows, for disjoint mutable slices.
+        let offsets = &nl.offsets;
+        let mut hist_chunks = Vec::with_capacity(n_chunks);
+        let mut slot_chunks = Vec::with_capacity(n_chunks);
+        let (mut h_rest, mut s_rest) = (&mut nl.history[..], &mut self.pair_slot[..]);
+        for c in 0..n_chunks {
+            let len = (offsets[((c + 1) * ROWS).min(n)] - offsets[c * ROWS]) as usize;
+            let (hc, hr) = std::mem::take(&mut h_rest).split_at_mut(len);
+            let (sc, sr) = std::mem::take(&mut s_rest).split_at_mut(len);
+            hist_chunks.push(hc);
+            slot_chunks.push(sc);
+            h_rest = hr;
+            s_rest = sr;
+        }
+        let partner = &nl.partner;
         let (pos, vel, om, rad, mass, inr, mat) = (
             &p.position,
             &p.velocity,
@@ -584,65 +615,100 @@ impl World {
             &p.inertia,
             &p.material,
         );
-        nl.owner
-            .par_iter()
-            .zip(nl.partner.par_iter())
-            .zip(nl.history.par_iter_mut())
-            .zip(self.pair_buf.par_iter_mut())
-            .with_min_len(MIN_LEN)
-            .for_each(|(((&i, &j), hist), out)| {
-                let (i, j) = (i as usize, j as usize);
-                let d = pos[i] - pos[j];
-                let rs = rad[i] + rad[j];
-                let dist2 = d.norm_squared();
-                if dist2 >= rs * rs {
-                    *hist = Vec3::zeros();
-                    *out = PairForce::default();
-                    return;
+        // Pass 1, by chunks of owner rows: each pair is evaluated once; the owner's share
+        // is summed in entry order, the partner's share is stored for pass 2 (contacts
+        // only, `pair_slot` tells where).
+        p.force
+            .par_chunks_mut(ROWS)
+            .zip(p.torque.par_chunks_mut(ROWS))
+            .zip(hist_chunks.into_par_iter())
+            .zip(slot_chunks.into_par_iter())
+            .zip(self.pair_bufs.par_iter_mut())
+            .enumerate()
+            .for_each(|(c, ((((fo, to), hist), slot), buf))| {
+                buf.clear();
+                let base = offsets[c * ROWS] as usize;
+                for (k, (f, t)) in fo.iter_mut().zip(to.iter_mut()).enumerate() {
+                    let i = c * ROWS + k;
+                    let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
+                    for e in offsets[i] as usize..offsets[i + 1] as usize {
+                        let j = partner[e] as usize;
+                        let hist = &mut hist[e - base];
+                        let d = pos[i] - pos[j];
+                        let rs = rad[i] + rad[j];
+                        let dist2 = d.norm_squared();
+                        if dist2 >= rs * rs {
+                            *hist = Vec3::zeros();
+                            slot[e - base] = NO_CONTACT;
+                            continue;
+                        }
+                        let dist = dist2.sqrt();
+                        let n = if dist > 0.0 { d / dist } else { Vec3::z() };
+                        let delta = rs - dist;
+                        let (li, lj) = (rad[i] - 0.5 * delta, rad[j] - 0.5 * delta);
+                        let vc = (vel[i] - om[i].cross(&n) * li) - (vel[j] + om[j].cross(&n) * lj);
+                        let input = ContactInput {
+                            normal: n,
+                            overlap: delta,
+                            relative_velocity: vc,
+                            relative_omega: om[i] - om[j],
+                            r_star: rad[i] * rad[j] / rs,
+                            m_star: mass[i] * mass[j] / (mass[i] + mass[j]),
+                            i_star: inr[i] * inr[j] / (inr[i] + inr[j]),
+                            dt: h,
+                        };
+                        let o =
+                            law.evaluate(mats.pair(mat[i] as usize, mat[j] as usize), &input, hist);
+                        let arm = n.cross(&o.tangential_force);
+                        fs += o.force;
+                        ts += -arm * li + o.rolling_torque;
+                        slot[e - base] = buf.len() as u32;
+                        if buf.len() == buf.capacity() {
+                            // Grow by 1/8, not 2×: the buffer is kept between steps.
+                            buf.reserve_exact(buf.len() / 8 + 64);
+                        }
+                        buf.push(PartnerForce {
+                            force: o.force,
+                            torque: -arm * lj - o.rolling_torque,
+                        });
+                    }
+                    *f = fs;
+                    *t = ts;
                 }
-                let dist = dist2.sqrt();
-                let n = if dist > 0.0 { d / dist } else { Vec3::z() };
-                let delta = rs - dist;
-                let (li, lj) = (rad[i] - 0.5 * delta, rad[j] - 0.5 * delta);
-                let vc = (vel[i] - om[i].cross(&n) * li) - (vel[j] + om[j].cross(&n) * lj);
-                let input = ContactInput {
-                    normal: n,
-                    overlap: delta,
-                    relative_velocity: vc,
-                    relative_omega: om[i] - om[j],
-                    r_star: rad[i] * rad[j] / rs,
-                    m_star: mass[i] * mass[j] / (mass[i] + mass[j]),
-                    i_star: inr[i] * inr[j] / (inr[i] + inr[j]),
-                    dt: h,
-                };
-                let o = law.evaluate(mats.pair(mat[i] as usize, mat[j] as usize), &input, hist);
-                let arm = n.cross(&o.tangential_force);
-                *out = PairForce {
-                    force: o.force,
-                    torque_i: -arm * li + o.rolling_torque,
-                    torque_j: -arm * lj - o.rolling_torque,
-                };
             });
-        let buf = &self.pair_buf;
+        // Pass 2, by particle: the partner shares, in the fixed order of the transposed
+        // index, so 1 and N threads give bitwise the same sums.
+        let bufs = &self.pair_bufs;
+        let slots = &self.pair_slot;
         let nl = &self.nlist;
-        let p = &mut self.particles;
+        let chunk_of = |e: usize| {
+            // The chunk whose entries hold e: the last c with offsets[c·ROWS] ≤ e.
+            let (mut lo, mut hi) = (0usize, n_chunks);
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if nl.offsets[mid * ROWS] as usize <= e {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            lo
+        };
         p.force
             .par_iter_mut()
             .zip(p.torque.par_iter_mut())
             .enumerate()
             .with_min_len(MIN_LEN)
             .for_each(|(i, (f, t))| {
-                let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
-                for e in &buf[nl.offsets[i] as usize..nl.offsets[i + 1] as usize] {
-                    fs += e.force;
-                    ts += e.torque_i;
-                }
                 for &e in &nl.t_entries[nl.t_offsets[i] as usize..nl.t_offsets[i + 1] as usize] {
-                    fs -= buf[e as usize].force;
-                    ts += buf[e as usize].torque_j;
+                    let s = slots[e as usize];
+                    if s == NO_CONTACT {
+                        continue;
+                    }
+                    let b = &bufs[chunk_of(e as usize)][s as usize];
+                    *f -= b.force;
+                    *t += b.torque;
                 }
-                *f = fs;
-                *t = ts;
             });
         self.wall_forces(h);
     }
@@ -652,7 +718,7 @@ impl World {
         for (w, wall) in self.walls.iter().enumerate() {
             let p = &self.particles;
             let list = &self.wlists.particle[w];
-            self.wall_buf.resize(list.len(), PairForce::default());
+            self.wall_buf.resize(list.len(), PartnerForce::default());
             let mats = &self.materials;
             list.par_iter()
                 .zip(self.wlists.history[w].par_iter_mut())
@@ -663,7 +729,7 @@ impl World {
                     let r = p.radius[i];
                     let Some((gap, n)) = wall.gap(&p.position[i], r) else {
                         *hist = Vec3::zeros();
-                        *out = PairForce::default();
+                        *out = PartnerForce::default();
                         return;
                     };
                     let delta = r - gap;
@@ -685,16 +751,15 @@ impl World {
                         hist,
                     );
                     let arm = n.cross(&o.tangential_force);
-                    *out = PairForce {
+                    *out = PartnerForce {
                         force: o.force,
-                        torque_i: -arm * li + o.rolling_torque,
-                        torque_j: Vec3::zeros(),
+                        torque: -arm * li + o.rolling_torque,
                     };
                 });
             let p = &mut self.particles;
             for (&i, e) in list.iter().zip(&self.wall_buf) {
                 p.force[i as usize] += e.force;
-                p.torque[i as usize] += e.torque_i;
+                p.torque[i as usize] += e.torque;
             }
         }
     }
@@ -772,10 +837,13 @@ impl World {
     /// Heap bytes held by the world: particles, neighbour list with contact history, wall
     /// lists and force buffers.
     pub fn memory_bytes(&self) -> usize {
-        let pf = std::mem::size_of::<PairForce>();
+        let pf = std::mem::size_of::<PartnerForce>();
+        let bufs: usize = self.pair_bufs.iter().map(|b| b.capacity()).sum();
         self.particles.memory_bytes()
             + self.nlist.memory_bytes()
             + self.wlists.memory_bytes()
-            + (self.pair_buf.capacity() + self.wall_buf.capacity()) * pf
+            + (bufs + self.wall_buf.capacity()) * pf
+            + self.pair_slot.capacity() * 4
+            + self.pair_bufs.capacity() * std::mem::size_of::<Vec<PartnerForce>>()
     }
 }

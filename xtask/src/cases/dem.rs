@@ -1,5 +1,6 @@
 //! Verification cases of sluice-dem: Hertz normal impact, oblique impact against
-//! rigid-body Coulomb theory, and energy conservation of an elastic gas.
+//! rigid-body Coulomb theory, energy conservation of an elastic gas, and the solid
+//! fraction of a poured and settled bed.
 
 use crate::registry::{Case, Metric, Mode, Outcome};
 use sluice_dem::timestep::{hertz_contact_time, hertz_max_overlap};
@@ -25,6 +26,12 @@ pub fn cases() -> Vec<Case> {
             description: "elastic frictionless spheres in a box: total energy drift",
             quick: true,
             run: energy,
+        },
+        Case {
+            name: "dem/packing",
+            description: "10,000 (quick: 2,000) equal spheres poured and settled: interior solid fraction, bed at rest",
+            quick: true,
+            run: packing,
         },
     ]
 }
@@ -329,6 +336,118 @@ fn energy(mode: Mode) -> Result<Outcome, String> {
             .upper(1e-4),
             Metric::info("particles", n as f64, "1", "setup"),
             Metric::info("steps", steps as f64, "1", "setup"),
+        ],
+        charts: Vec::new(),
+    })
+}
+
+/// Pours `n` beads of 2.5 mm into an `l` × `l` box from a random loose insertion and
+/// settles the bed; returns (interior solid fraction, largest speed (m/s), steps,
+/// settled, step (s), bed top (m)).
+///
+/// Softened glass E = 1e7 Pa (ν = 0.23, ρ = 2526 kg/m³): at the paper's 6e10 Pa the stable
+/// step is about 1e-7 s and a settling run takes 10⁷ steps; at 1e7 Pa it is 1e-5 s. The
+/// packing of a poured bed is set by friction and restitution, not by E, while the
+/// overlap under the bed's weight stays small (about 2e-3 d at the floor here).
+/// Restitution 0.5 (to settle in reasonable time) and friction μ = 0.3 (glass with some
+/// roughness; μ = 0 would pack towards 0.64, μ → ∞ towards 0.55).
+fn pour_and_settle(n: usize, l: f64, seed: u64) -> Result<[f64; 6], String> {
+    use rand::{Rng, SeedableRng};
+    use sluice_dem::insert::{Region, SizeDistribution, Target, add_placed, insert_random, settle};
+    const D: f64 = 2.5e-3;
+    let law = ContactLaw::hertz_mindlin();
+    let table = e(MaterialTable::new(
+        vec![material(1e7, 0.23, 2526.0, 0.5, 0.3)],
+        law.damping,
+    ))?;
+    let mut w = e(World::new(table, law, WorldParams::default()))?;
+    // Random sequential addition at φ = 0.3, the loose "rain" the bed is poured from.
+    let vol = n as f64 * std::f64::consts::PI / 6.0 * D.powi(3);
+    let h_ins = vol / (0.3 * l * l);
+    for wall in e(Wall::box_inside(
+        Vec3::zeros(),
+        Vec3::new(l, l, 1.2 * h_ins),
+        0,
+    ))? {
+        e(w.add_wall(wall))?;
+    }
+    let region = Region::Box {
+        min: Vec3::zeros(),
+        max: Vec3::new(l, l, h_ins),
+    };
+    let placed = e(insert_random(
+        &region,
+        &SizeDistribution::Constant(D),
+        Target::Count(n),
+        &[],
+        seed,
+        100_000_000,
+    ))?;
+    e(add_placed(&mut w, &placed, 0))?;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    for v in w.particles_mut().velocities_mut() {
+        *v = Vec3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, 0.0) * 0.1;
+    }
+    let dt = w.step_limits().stable;
+    e(w.set_time_step(dt, SubCycling::Refuse))?;
+    // 3e-15 J a particle: an r.m.s. speed of 1.7e-5 m/s for a 2.5 mm glass bead.
+    let rep = e(settle(&mut w, 3e-15, 200, 400_000))?;
+    let p = w.particles();
+    let v_max = p.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let top = p.positions().iter().map(|x| x.z).fold(0.0, f64::max);
+    // The interior: 2 d from the side walls and the floor, and from the top bead's centre.
+    let lo = Vec3::repeat(2.0 * D);
+    let hi = Vec3::new(l - 2.0 * D, l - 2.0 * D, top - 2.0 * D);
+    let phi = sluice_dem::measure::solid_fraction_in_box(p.positions(), p.radii(), &lo, &hi);
+    Ok([
+        phi,
+        v_max,
+        rep.steps as f64,
+        if rep.settled { 1.0 } else { 0.0 },
+        dt,
+        top,
+    ])
+}
+
+fn packing(mode: Mode) -> Result<Outcome, String> {
+    const D: f64 = 2.5e-3;
+    let (n, l) = match mode {
+        Mode::Quick => (2000, 10.0 * D),
+        Mode::Full => (10_000, 20.0 * D),
+    };
+    let t0 = std::time::Instant::now();
+    let [phi, v_max, steps, settled, dt, top] = pour_and_settle(n, l, 1)?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    let src = "random packings of equal frictional spheres: 0.58 (loose) to 0.64 (close), Scott & Kilgour 1969; Silbert et al. 2002; Song, Wang & Makse 2008";
+    Ok(Outcome {
+        metrics: vec![
+            Metric::new("interior-solid-fraction", phi, "1", src)
+                .lower(0.58)
+                .upper(0.64),
+            Metric::new(
+                "max-speed-after-settling",
+                v_max,
+                "m/s",
+                "at rest: every speed below 1e-3 m/s",
+            )
+            .upper(1e-3),
+            Metric::new(
+                "settled",
+                settled,
+                "1",
+                "kinetic energy per particle below 3e-15 J within 400,000 steps",
+            )
+            .lower(1.0),
+            Metric::info("particles", n as f64, "1", "setup"),
+            Metric::info("steps", steps, "1", "E = 1e7 Pa, e = 0.5, mu = 0.3"),
+            Metric::info("time-step", dt, "s", "stable step of the softened glass"),
+            Metric::info(
+                "bed-height",
+                top / D,
+                "d",
+                "top bead centre over the diameter",
+            ),
+            Metric::info("wall-time", wall_s, "s", "pour and settle, this machine"),
         ],
         charts: Vec::new(),
     })
