@@ -22,7 +22,7 @@ use sluice_mesh::{
     velocity_bc,
 };
 
-use crate::momentum::{AdvectionScheme, advection, viscous};
+use crate::momentum::{AdvectionScheme, advection, mass_flux_advection, viscous};
 use crate::projection::{
     PredictorTerms, correct, face_flux, predict, pressure_coefficient, unknown_faces,
 };
@@ -82,6 +82,19 @@ pub struct Forcing<'a> {
     pub implicit: Option<&'a StaggeredVector>,
     /// Cell fluid fraction ε; `None` is ε = 1.
     pub void_fraction: Option<VoidFraction<'a>>,
+}
+
+/// The mass-consistent momentum transport of a two-phase step
+/// ([`crate::momentum::consistent`]), built by [`crate::TwoPhaseModel`] from the VOF
+/// fluxes.
+#[derive(Clone, Copy, Debug)]
+pub struct MassTransport<'a> {
+    /// Face mass flux `m` per unit area (kg m⁻² s⁻¹), ghosts filled.
+    pub mass_flux: &'a StaggeredVector,
+    /// Control-volume mass `M^n = (ρε)^n_f` at the start of the step (kg m⁻³).
+    pub mass_old: &'a StaggeredVector,
+    /// Control-volume mass `M* = M^n − Δt ∇·m_cv` at the end (kg m⁻³).
+    pub mass_new: &'a StaggeredVector,
 }
 
 /// What one step did.
@@ -386,6 +399,17 @@ impl FlowModel {
 
     /// Advances one step of `dt` seconds with the optional `forcing`.
     pub fn step(&mut self, dt: f64, forcing: &Forcing<'_>) -> Result<StepInfo, FlowError> {
+        self.step_with_transport(dt, forcing, None)
+    }
+
+    /// As [`FlowModel::step`], with the momentum advected by the mass flux of `transport`
+    /// in conservative form when given ([`MassTransport`]; the two-phase step).
+    pub fn step_with_transport(
+        &mut self,
+        dt: f64,
+        forcing: &Forcing<'_>,
+        transport: Option<MassTransport<'_>>,
+    ) -> Result<StepInfo, FlowError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(FlowError::InvalidInput(format!(
                 "time step {dt} s; expected a positive finite number"
@@ -411,12 +435,24 @@ impl FlowModel {
         for f in [forcing.source, forcing.implicit].into_iter().flatten() {
             f.x.check_same_grid(&self.grid)?;
         }
-        advection(
-            &self.velocity,
-            with_eps.then_some(&self.eps_cell[0]),
-            self.params.advection,
-            &mut self.adv,
-        );
+        if let Some(tr) = transport {
+            tr.mass_flux.x.check_same_grid(&self.grid)?;
+            tr.mass_old.x.check_same_grid(&self.grid)?;
+            tr.mass_new.x.check_same_grid(&self.grid)?;
+            mass_flux_advection(
+                &self.velocity,
+                tr.mass_flux,
+                self.params.advection,
+                &mut self.adv,
+            );
+        } else {
+            advection(
+                &self.velocity,
+                with_eps.then_some(&self.eps_cell[0]),
+                self.params.advection,
+                &mut self.adv,
+            );
+        }
         viscous(&self.velocity, &self.viscosity, &mut self.visc);
         let eps_pair = with_eps.then_some((&self.eps_face[0], &self.eps_face[1]));
         let terms = PredictorTerms {
@@ -428,6 +464,7 @@ impl FlowModel {
             implicit: forcing.implicit,
             eps: eps_pair,
             mask: &self.mask,
+            mass: transport.map(|t| (t.mass_old, t.mass_new)),
         };
         predict(&self.velocity, &terms, dt, &mut self.star);
         self.check_finite_star()?;

@@ -75,6 +75,12 @@ pub struct PredictorTerms<'a> {
     pub eps: Option<(&'a StaggeredVector, &'a StaggeredVector)>,
     /// Unknown-face mask from [`unknown_faces`].
     pub mask: &'a StaggeredVector,
+    /// Mass-consistent form ([`crate::momentum::consistent`]): the control-volume
+    /// masses `M^n` and `M*` (kg m⁻³, ε included); `advection` is then `∇·(m u)`
+    /// (kg m⁻² s⁻²) and the predictor is
+    /// `(M* + Δt K_f) u* = M^n u^n + Δt(−∇·(m u) + ε_f ∇·τ + ρ_f g + F)`.
+    /// `None`: the advective form above.
+    pub mass: Option<(&'a StaggeredVector, &'a StaggeredVector)>,
 }
 
 /// Step 1: `u*` on the unknown faces from `u` (other faces are copied).
@@ -101,6 +107,7 @@ fn predict_axis<L: FaceLocation>(
     let src = t.source.map(&pick);
     let imp = t.implicit.map(&pick);
     let eps = t.eps.map(|(o, n)| (pick(o), pick(n)));
+    let mass = t.mass.map(|(o, n)| (pick(o), pick(n)));
     let g = t.gravity[a];
     star.copy_from(u).expect("same grid");
     star.par_set_interior(|[i, j, k]| {
@@ -110,11 +117,13 @@ fn predict_axis<L: FaceLocation>(
         }
         let r = rho.get(i, j, k);
         let (e_old, e_new) = eps.map_or((1.0, 1.0), |(o, n)| (o.get(i, j, k), n.get(i, j, k)));
-        let mut rhs = -r * adv.get(i, j, k) + e_old * visc.get(i, j, k) + r * g;
-        if let Some(s) = src {
-            rhs += s.get(i, j, k);
-        }
         let kf = imp.map_or(0.0, |f| f.get(i, j, k));
+        let force = src.map_or(0.0, |s| s.get(i, j, k));
+        if let Some((m_old, m_new)) = mass {
+            let rhs = -adv.get(i, j, k) + e_old * visc.get(i, j, k) + r * g + force;
+            return (m_old.get(i, j, k) * un + dt * rhs) / (m_new.get(i, j, k) + dt * kf);
+        }
+        let rhs = -r * adv.get(i, j, k) + e_old * visc.get(i, j, k) + r * g + force;
         (e_old * un + dt * rhs / r) / (e_new + dt * kf / r)
     });
 }

@@ -11,9 +11,11 @@
 //! read ghosts (fill them first) and write every face sample of their output.
 
 pub mod advection;
+pub mod consistent;
 pub mod viscous;
 
 pub use advection::{AdvectionScheme, advection};
+pub use consistent::{control_volume_mass_change, mass_flux_advection};
 pub use viscous::viscous;
 
 use sluice_mesh::{Field, Location};

@@ -6,6 +6,8 @@
 //! `MaybeNonZero` with the warm start (the last pressure). The residual history is
 //! recorded by the preconditioner wrapper, which sees every residual CG forms: the
 //! preconditioner is applied to `r₀` and then to each `r_k` that has not converged.
+//! In a closed domain the wrapper also removes the mean of `M⁻¹ r` (the operator's null
+//! space), which keeps CG from false breakdowns near round-off.
 
 use std::sync::Mutex;
 
@@ -59,11 +61,27 @@ impl Preconditioner {
 }
 
 /// The preconditioner as seen by faer, recording the norm of every residual it gets.
+///
+/// In a closed domain (`closed`) the operator is singular with the constants as null
+/// space; the preconditioned residual is projected onto zero mean, so that round-off
+/// in a nearly converged residual cannot grow a constant component
+/// in the search direction (whose curvature `pᵀAp` is then round-off, and may come out
+/// non-positive: a false breakdown).
 #[derive(Debug)]
 struct Recording<'a> {
     inner: &'a Preconditioner,
     n: usize,
     history: &'a Mutex<Vec<f64>>,
+    closed: bool,
+}
+
+/// Subtracts the mean of `v`.
+fn remove_mean(v: &mut [f64]) {
+    if v.is_empty() {
+        return;
+    }
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    v.iter_mut().for_each(|x| *x -= mean);
 }
 
 impl LinOp<f64> for Recording<'_> {
@@ -84,7 +102,13 @@ impl LinOp<f64> for Recording<'_> {
             h.push(norm);
         }
         drop(h);
-        self.inner.apply(r, column_mut(out));
+        let z = column_mut(out);
+        self.inner.apply(r, z);
+        if self.closed {
+            // r has zero mean up to round-off (the range of A); z loses its mean so the
+            // search directions stay in the range (no allocation).
+            remove_mean(z);
+        }
     }
     fn conj_apply(
         &self,
@@ -121,6 +145,7 @@ impl PcgSolver {
                 inner: &precond,
                 n,
                 history: &history,
+                closed: false,
             };
             conjugate_gradient_scratch(rec, &op, 1, Par::Seq)
         };
@@ -171,6 +196,7 @@ impl PcgSolver {
             inner: &self.precond,
             n: self.op.len(),
             history: &self.history,
+            closed: self.op.is_closed(),
         };
         let result = conjugate_gradient(
             self.x.as_mut(),

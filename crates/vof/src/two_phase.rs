@@ -1,0 +1,380 @@
+//! The two-phase (gas–liquid) flow of Li & Li (2017): interface transport, equations
+//! (1)–(2), mixture properties (4)–(5) and the momentum equation (3) with a mass flux
+//! consistent with the VOF fluxes.
+//!
+//! [`TwoPhaseModel::step`] advances one step `Δt` in this order:
+//!
+//! 1. the face volume flux `φ = ε_f^n u^n` of the last projection (divergence-free, or
+//!    `−∂ε/∂t`, to the solver tolerance) transports γ with the [`InterfaceScheme`], which
+//!    returns the liquid volume flux `F_γ` it used;
+//! 2. the face mass flux `m = ρ_g φ + (ρ_l − ρ_g) F_γ` and the control-volume masses
+//!    `M^n = ((ρε)^n)_f`, `M* = M^n − Δt ∇·m_cv` ([`crate::momentum::consistent`]);
+//! 3. ρ and μ of the cells from γ^{n+1}, equations (4)–(5) ([`Mixture`]), and the face
+//!    density `ρ_f` (arithmetic mean of the two cells, the same in `β` and in `ρ_f g`);
+//! 4. the momentum predictor in conservative form with `m`, and the projection
+//!    ([`FlowModel::step_with_transport`]).
+//!
+//! Gravity enters as `ρ_f g` on the faces where `∇p` lives, with `ρ_f` from the same
+//! interpolation as the pressure coefficient `β = ε_f²/(ρ_f ε_f + Δt K_f)`: a liquid at
+//! rest under a gas then stays at rest with `∇p = ρ_f g` face by face, to the solver
+//! tolerance, for an interface on cell faces (balanced force). The ghost-fluid form
+//! `−(g·x)∇ρ` would also balance a tilted interface better, but it needs the
+//! reference-height bookkeeping of a modified pressure at every outlet; the scenes
+//! here do not need it yet.
+
+use sluice_mesh::{
+    Axis, Bc, Boundaries, CellField, FaceLocation, Field, Grid, PatchKind, Side, StaggeredVector,
+    cell_to_face, fill_ghosts,
+};
+
+use crate::interface::{InterfaceScheme, TransportInfo, TransportInput, liquid_volume};
+use crate::momentum::control_volume_mass_change;
+use crate::timestep::DtLimit;
+use crate::{
+    AlgebraicParams, AlgebraicScheme, DtLimits, FlowError, FlowModel, FlowParams, Forcing,
+    MassTransport, Mixture, StepInfo,
+};
+
+/// What one two-phase step did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoPhaseStepInfo {
+    /// The momentum and pressure part.
+    pub flow: StepInfo,
+    /// The interface transport.
+    pub interface: TransportInfo,
+}
+
+/// The limits of a two-phase step: the flow's and the interface scheme's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TwoPhaseLimits {
+    /// Advective and viscous limits of the flow.
+    pub flow: DtLimits,
+    /// The interface scheme's limit.
+    pub interface: DtLimit,
+}
+
+impl TwoPhaseLimits {
+    /// All limits.
+    pub fn all(&self) -> [DtLimit; 3] {
+        [self.flow.advective, self.flow.viscous, self.interface]
+    }
+
+    /// The smallest.
+    pub fn min(&self) -> f64 {
+        self.flow.min().min(self.interface.dt)
+    }
+}
+
+/// Gas–liquid flow: a [`FlowModel`] whose properties follow γ ([module docs](self)).
+#[derive(Debug)]
+pub struct TwoPhaseModel {
+    flow: FlowModel,
+    mixture: Mixture,
+    scheme: Box<dyn InterfaceScheme>,
+    gamma: CellField,
+    density: CellField,
+    viscosity: CellField,
+    cell_mass: CellField,
+    eps_cell: CellField,
+    eps_face: StaggeredVector,
+    flux: StaggeredVector,
+    liquid_flux: StaggeredVector,
+    mass_flux: StaggeredVector,
+    mass_old: StaggeredVector,
+    mass_new: StaggeredVector,
+}
+
+/// Ghost rule of the mass flux: a boundary face keeps its value (normal component),
+/// tangential ghosts copy the interior (only an outlet's control volume reads them).
+fn mass_flux_rule(component: Axis) -> impl Fn(&PatchKind, Side, f64) -> Bc + Copy {
+    move |_, side, _| {
+        if side.axis() == component {
+            Bc::Extrapolate
+        } else {
+            Bc::Neumann(0.0)
+        }
+    }
+}
+
+fn zero_gradient(_: &PatchKind, _: Side, _: f64) -> Bc {
+    Bc::Neumann(0.0)
+}
+
+impl TwoPhaseModel {
+    /// A two-phase flow at rest with the initial liquid fraction `gamma` (interior
+    /// samples, each in [0, 1]) and the algebraic scheme with `interface` parameters.
+    pub fn algebraic(
+        grid: &Grid,
+        boundaries: Boundaries,
+        mixture: Mixture,
+        params: FlowParams,
+        interface: AlgebraicParams,
+        gamma: &CellField,
+    ) -> Result<TwoPhaseModel, FlowError> {
+        let scheme = Box::new(AlgebraicScheme::new(grid, interface)?);
+        TwoPhaseModel::new(grid, boundaries, mixture, params, scheme, gamma)
+    }
+
+    /// A two-phase flow at rest with the initial liquid fraction `gamma` and a given
+    /// interface scheme. Errors on fluids with ρ ≤ 0 or μ < 0, and on a γ outside [0, 1]
+    /// or non-finite (naming the cell).
+    pub fn new(
+        grid: &Grid,
+        boundaries: Boundaries,
+        mixture: Mixture,
+        params: FlowParams,
+        scheme: Box<dyn InterfaceScheme>,
+        gamma: &CellField,
+    ) -> Result<TwoPhaseModel, FlowError> {
+        for (name, f) in [("liquid", mixture.liquid), ("gas", mixture.gas)] {
+            if !(f.density > 0.0 && f.density.is_finite() && f.viscosity >= 0.0) {
+                return Err(FlowError::InvalidInput(format!(
+                    "{name}: density {} kg/m³, viscosity {} Pa s; expected ρ > 0, μ ≥ 0",
+                    f.density, f.viscosity
+                )));
+            }
+        }
+        gamma.check_same_grid(grid)?;
+        let mut bad = None;
+        gamma.for_each_interior(|ijk, g| {
+            if bad.is_none() && !(0.0..=1.0).contains(&g) {
+                bad = Some((ijk, g));
+            }
+        });
+        if let Some((ijk, g)) = bad {
+            return Err(FlowError::InvalidInput(format!(
+                "initial liquid fraction {g} at cell {ijk:?}; expected 0 ≤ γ ≤ 1"
+            )));
+        }
+        let flow = FlowModel::new(grid, boundaries, mixture.liquid, params)?;
+        let mut m = TwoPhaseModel {
+            flow,
+            mixture,
+            scheme,
+            gamma: gamma.clone(),
+            density: CellField::zeros(grid),
+            viscosity: CellField::zeros(grid),
+            cell_mass: CellField::zeros(grid),
+            eps_cell: CellField::filled(grid, 1.0),
+            eps_face: StaggeredVector::filled(grid, 1.0),
+            flux: StaggeredVector::zeros(grid),
+            liquid_flux: StaggeredVector::zeros(grid),
+            mass_flux: StaggeredVector::zeros(grid),
+            mass_old: StaggeredVector::zeros(grid),
+            mass_new: StaggeredVector::zeros(grid),
+        };
+        m.update_properties()?;
+        Ok(m)
+    }
+
+    /// ρ, μ of the cells from γ, handed to the flow.
+    fn update_properties(&mut self) -> Result<(), FlowError> {
+        let (g, mix) = (&self.gamma, self.mixture);
+        self.density
+            .par_set_interior(|[i, j, k]| mix.density(g.get(i, j, k)));
+        self.viscosity
+            .par_set_interior(|[i, j, k]| mix.viscosity(g.get(i, j, k)));
+        self.flow.set_properties(&self.density, &self.viscosity)
+    }
+
+    /// The flow part (velocity, pressure, properties).
+    pub fn flow(&self) -> &FlowModel {
+        &self.flow
+    }
+
+    /// The liquid fraction γ of the cells (ghosts filled after a step).
+    pub fn liquid_fraction(&self) -> &CellField {
+        &self.gamma
+    }
+
+    /// The mixture.
+    pub fn mixture(&self) -> &Mixture {
+        &self.mixture
+    }
+
+    /// The interface scheme.
+    pub fn scheme(&self) -> &dyn InterfaceScheme {
+        self.scheme.as_ref()
+    }
+
+    /// Liquid volume `Σ ε γ V` (m³) with the fluid fraction of the last step (1 before).
+    pub fn liquid_volume(&self) -> f64 {
+        liquid_volume(&self.gamma, Some(&self.eps_cell))
+    }
+
+    /// Time (s) reached.
+    pub fn time(&self) -> f64 {
+        self.flow.time()
+    }
+
+    /// Sets the face velocity (e.g. an initial stream); see [`FlowModel::set_velocity`].
+    pub fn set_velocity(&mut self, u: &sluice_mesh::FaceVelocity) -> Result<(), FlowError> {
+        self.flow.set_velocity(u)
+    }
+
+    /// The limits of the next step: the flow's and the interface scheme's (with the
+    /// face flux `ε_f u` of the current state).
+    pub fn max_dt(&mut self) -> TwoPhaseLimits {
+        self.volume_flux();
+        TwoPhaseLimits {
+            flow: self.flow.max_dt(),
+            interface: self.scheme.max_dt(&self.flux, Some(&self.eps_cell)),
+        }
+    }
+
+    /// `φ = ε_f u` from the flow velocity and the stored face fluid fraction.
+    fn volume_flux(&mut self) {
+        let (u, e) = (self.flow.velocity(), &self.eps_face);
+        self.flux
+            .x
+            .par_set_interior(|[i, j, k]| e.x.get(i, j, k) * u.x.get(i, j, k));
+        self.flux
+            .y
+            .par_set_interior(|[i, j, k]| e.y.get(i, j, k) * u.y.get(i, j, k));
+        self.flux
+            .z
+            .par_set_interior(|[i, j, k]| e.z.get(i, j, k) * u.z.get(i, j, k));
+    }
+
+    /// Advances one step of `dt` seconds ([module docs](self)).
+    pub fn step(&mut self, dt: f64, forcing: &Forcing<'_>) -> Result<TwoPhaseStepInfo, FlowError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(FlowError::InvalidInput(format!(
+                "time step {dt} s; expected a positive finite number"
+            )));
+        }
+        let t = self.flow.time();
+        let step = self.flow.steps();
+        let boundaries = self.flow.boundaries().clone();
+        if let Some(vf) = forcing.void_fraction {
+            self.eps_cell.copy_from(vf.old)?;
+            fill_ghosts(&mut self.eps_cell, &boundaries, t, zero_gradient)?;
+            cell_to_face(&self.eps_cell, &mut self.eps_face)?;
+        }
+        self.volume_flux();
+        // (ρε)^n of the cells and the control volumes.
+        {
+            let (g, e, mix) = (&self.gamma, &self.eps_cell, self.mixture);
+            self.cell_mass
+                .par_set_interior(|[i, j, k]| mix.density(g.get(i, j, k)) * e.get(i, j, k));
+        }
+        fill_ghosts(&mut self.cell_mass, &boundaries, t, zero_gradient)?;
+        cell_to_face(&self.cell_mass, &mut self.mass_old)?;
+        let input = TransportInput {
+            flux: &self.flux,
+            void_fraction: forcing.void_fraction,
+            boundaries: &boundaries,
+            time: t,
+            step,
+        };
+        let interface = self
+            .scheme
+            .advance(&mut self.gamma, &input, dt, &mut self.liquid_flux)?;
+        let (rg, dr) = (
+            self.mixture.gas.density,
+            self.mixture.liquid.density - self.mixture.gas.density,
+        );
+        mass_flux_axis(
+            &self.flux.x,
+            &self.liquid_flux.x,
+            rg,
+            dr,
+            &mut self.mass_flux.x,
+        );
+        mass_flux_axis(
+            &self.flux.y,
+            &self.liquid_flux.y,
+            rg,
+            dr,
+            &mut self.mass_flux.y,
+        );
+        mass_flux_axis(
+            &self.flux.z,
+            &self.liquid_flux.z,
+            rg,
+            dr,
+            &mut self.mass_flux.z,
+        );
+        fill_ghosts(
+            &mut self.mass_flux.x,
+            &boundaries,
+            t,
+            mass_flux_rule(Axis::X),
+        )?;
+        fill_ghosts(
+            &mut self.mass_flux.y,
+            &boundaries,
+            t,
+            mass_flux_rule(Axis::Y),
+        )?;
+        fill_ghosts(
+            &mut self.mass_flux.z,
+            &boundaries,
+            t,
+            mass_flux_rule(Axis::Z),
+        )?;
+        control_volume_mass_change(&self.mass_flux, &mut self.mass_new);
+        let m_old = &self.mass_old;
+        self.mass_new.x.par_for_each_interior_mut(|[i, j, k], v| {
+            *v = m_old.x.get(i, j, k) - dt * *v;
+        });
+        self.mass_new.y.par_for_each_interior_mut(|[i, j, k], v| {
+            *v = m_old.y.get(i, j, k) - dt * *v;
+        });
+        self.mass_new.z.par_for_each_interior_mut(|[i, j, k], v| {
+            *v = m_old.z.get(i, j, k) - dt * *v;
+        });
+        check_positive(&self.mass_new, step)?;
+        if let Some(vf) = forcing.void_fraction {
+            self.eps_cell.copy_from(vf.new)?;
+            fill_ghosts(&mut self.eps_cell, &boundaries, t + dt, zero_gradient)?;
+            cell_to_face(&self.eps_cell, &mut self.eps_face)?;
+        }
+        self.update_properties()?;
+        let transport = MassTransport {
+            mass_flux: &self.mass_flux,
+            mass_old: &self.mass_old,
+            mass_new: &self.mass_new,
+        };
+        let flow = self
+            .flow
+            .step_with_transport(dt, forcing, Some(transport))?;
+        Ok(TwoPhaseStepInfo { flow, interface })
+    }
+}
+
+fn mass_flux_axis<L: FaceLocation>(
+    phi: &Field<L>,
+    liquid: &Field<L>,
+    rho_gas: f64,
+    delta_rho: f64,
+    out: &mut Field<L>,
+) {
+    out.par_set_interior(|[i, j, k]| rho_gas * phi.get(i, j, k) + delta_rho * liquid.get(i, j, k));
+}
+
+/// The control-volume masses after the step must stay positive: a step far beyond the
+/// interface limit would empty a control volume.
+fn check_positive(m: &StaggeredVector, step: u64) -> Result<(), FlowError> {
+    let mut bad: Option<([isize; 3], f64)> = None;
+    let mut scan = |ijk: [isize; 3], v: f64| {
+        if bad.is_none() && !(v > 0.0 && v.is_finite()) {
+            bad = Some((ijk, v));
+        }
+    };
+    m.x.for_each_interior(&mut scan);
+    m.y.for_each_interior(&mut scan);
+    m.z.for_each_interior(&mut scan);
+    match bad {
+        None => Ok(()),
+        Some((sample, value)) if !value.is_finite() => Err(FlowError::NonFinite {
+            field: "control-volume mass",
+            sample,
+            step,
+            value,
+        }),
+        Some((sample, value)) => Err(FlowError::InvalidInput(format!(
+            "step {step}: control-volume mass {value} kg/m³ at face {sample:?}; the time step is too large"
+        ))),
+    }
+}
