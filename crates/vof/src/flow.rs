@@ -143,7 +143,7 @@ pub struct FlowModel {
     solver: Box<dyn PressureSolver>,
 }
 
-/// The ghost rule of velocity component `component` ([module docs](self)).
+/// The ghost rule of velocity component `component`.
 fn flow_velocity_rule(
     component: Axis,
     wall: [[f64; 3]; 6],

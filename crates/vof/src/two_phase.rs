@@ -65,7 +65,7 @@ impl TwoPhaseLimits {
     }
 }
 
-/// Gas–liquid flow: a [`FlowModel`] whose properties follow γ ([module docs](self)).
+/// Gas–liquid flow: a [`FlowModel`] whose properties follow γ.
 #[derive(Debug)]
 pub struct TwoPhaseModel {
     flow: FlowModel,
@@ -236,7 +236,7 @@ impl TwoPhaseModel {
             .par_set_interior(|[i, j, k]| e.z.get(i, j, k) * u.z.get(i, j, k));
     }
 
-    /// Advances one step of `dt` seconds ([module docs](self)).
+    /// Advances one step of `dt` seconds.
     pub fn step(&mut self, dt: f64, forcing: &Forcing<'_>) -> Result<TwoPhaseStepInfo, FlowError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(FlowError::InvalidInput(format!(

@@ -55,7 +55,7 @@ impl Default for AlgebraicParams {
     }
 }
 
-/// The paper's algebraic VOF scheme with a MULES/FCT limiter ([module docs](self)).
+/// The paper's algebraic VOF scheme with a MULES/FCT limiter.
 #[derive(Debug)]
 pub struct AlgebraicScheme {
     grid: Grid,
