@@ -196,14 +196,13 @@ impl Simulation {
                 self.dem.step().map_err(|e| RunError::dem("run", e))?;
             }
             self.check_inside()?;
-            self.write_output()?;
-            let p = self.dem.particles();
+            let max_speed = self.write_output()?;
             progress(&Progress {
                 time: self.dem.time(),
                 end_time: end,
                 steps: self.dem.steps(),
                 kinetic_energy_per_particle: self.dem.kinetic_energy_per_particle(),
-                max_speed: p.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max),
+                max_speed,
                 wall_s: start.elapsed().as_secs_f64(),
             });
             if target >= end {
@@ -231,7 +230,8 @@ impl Simulation {
         Ok(())
     }
 
-    fn write_output(&mut self) -> Result<(), RunError> {
+    /// Writes the particles and a diagnostics row; returns the largest speed (m/s).
+    fn write_output(&mut self) -> Result<f64, RunError> {
         let t = self.dem.time();
         let p = self.dem.particles();
         if let Some(series) = &mut self.particles_out {
@@ -266,6 +266,6 @@ impl Simulation {
             max_speed,
         ])?;
         self.last_output = t;
-        Ok(())
+        Ok(max_speed)
     }
 }

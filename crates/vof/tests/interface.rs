@@ -56,6 +56,29 @@ struct Run {
     total_drift: f64,
 }
 
+impl Run {
+    /// 0 ≤ γ ≤ 1 to 1e-12, volume drift ≤ 1e-12 per step and 1e-10 in total (round-off
+    /// of a few hundred conservative flux updates on a 64² grid).
+    fn assert_bounded_and_conserved(&self) {
+        assert!(
+            self.min >= -1e-12 && self.max <= 1.0 + 1e-12,
+            "γ in [{}, {}]",
+            self.min,
+            self.max
+        );
+        assert!(
+            self.worst_step_drift < 1e-12,
+            "per-step drift {:e}",
+            self.worst_step_drift
+        );
+        assert!(
+            self.total_drift < 1e-10,
+            "total drift {:e}",
+            self.total_drift
+        );
+    }
+}
+
 fn run(
     gamma: &mut CellField,
     boundaries: &Boundaries,
@@ -120,18 +143,7 @@ fn translated_disc_is_bounded_and_conserved() {
     flux.x.fill(1.0);
     flux.z.fill(0.5);
     let r = run(&mut gamma, &b, &flux, None, 256).unwrap();
-    assert!(
-        r.min >= -1e-12 && r.max <= 1.0 + 1e-12,
-        "γ in [{}, {}]",
-        r.min,
-        r.max
-    );
-    assert!(
-        r.worst_step_drift < 1e-12,
-        "per-step drift {:e}",
-        r.worst_step_drift
-    );
-    assert!(r.total_drift < 1e-10, "total drift {:e}", r.total_drift);
+    r.assert_bounded_and_conserved();
     // 256 steps of Courant 0.25·(2/3) move the disc by 256·dt·(1, 0.5); its centroid
     // must follow to within a cell (diffusion does not move a centroid).
     let h = 1.0 / N as f64;
@@ -174,18 +186,7 @@ fn rotated_disc_is_bounded_and_conserved() {
         (PI * x).sin().powi(2) * (PI * z).sin().powi(2) / PI
     });
     let r = run(&mut gamma, &b, &flux, None, 300).unwrap();
-    assert!(
-        r.min >= -1e-12 && r.max <= 1.0 + 1e-12,
-        "γ in [{}, {}]",
-        r.min,
-        r.max
-    );
-    assert!(
-        r.worst_step_drift < 1e-12,
-        "per-step drift {:e}",
-        r.worst_step_drift
-    );
-    assert!(r.total_drift < 1e-10, "total drift {:e}", r.total_drift);
+    r.assert_bounded_and_conserved();
 }
 
 /// A fixed fluid fraction with a hole (ε = 0.4 in a square the disc passes through):
@@ -206,18 +207,7 @@ fn porous_hole_keeps_liquid_volume_and_bounds() {
         (PI * x).sin().powi(2) * (PI * z).sin().powi(2) / PI
     });
     let r = run(&mut gamma, &b, &flux, Some(&eps), 300).unwrap();
-    assert!(
-        r.min >= -1e-12 && r.max <= 1.0 + 1e-12,
-        "γ in [{}, {}]",
-        r.min,
-        r.max
-    );
-    assert!(
-        r.worst_step_drift < 1e-12,
-        "per-step drift {:e}",
-        r.worst_step_drift
-    );
-    assert!(r.total_drift < 1e-10, "total drift {:e}", r.total_drift);
+    r.assert_bounded_and_conserved();
     // Liquid reached the hole.
     let mut inside = 0.0;
     gamma.for_each_interior(|[i, _, k], v| {

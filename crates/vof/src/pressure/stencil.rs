@@ -274,24 +274,17 @@ impl Stencil {
 
     /// `y = A x`, in parallel over z-slabs.
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
-        let n = self.n;
-        let slab = n[0] * n[1];
-        y.par_chunks_mut(slab)
-            .with_min_len(min_slabs(slab))
-            .enumerate()
-            .for_each(|(k, ys)| {
-                for j in 0..n[1] {
-                    for i in 0..n[0] {
-                        let local = i + n[0] * j;
-                        let cell = local + slab * k;
-                        ys[local] = self.diag[cell] * x[cell] - self.off_sum(x, cell, [i, j, k]);
-                    }
-                }
-            });
+        self.rows(x, y, |_, ax| ax);
     }
 
     /// `y = b − A x`, in parallel over z-slabs.
     pub fn residual(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
+        self.rows(x, y, |cell, ax| b[cell] - ax);
+    }
+
+    /// `y[cell] = f(cell, (A x)[cell])` for every cell, in parallel over z-slabs: the
+    /// one row loop behind [`Self::apply`] and [`Self::residual`].
+    fn rows(&self, x: &[f64], y: &mut [f64], f: impl Fn(usize, f64) -> f64 + Sync) {
         let n = self.n;
         let slab = n[0] * n[1];
         y.par_chunks_mut(slab)
@@ -302,8 +295,8 @@ impl Stencil {
                     for i in 0..n[0] {
                         let local = i + n[0] * j;
                         let cell = local + slab * k;
-                        ys[local] = b[cell]
-                            - (self.diag[cell] * x[cell] - self.off_sum(x, cell, [i, j, k]));
+                        let ax = self.diag[cell] * x[cell] - self.off_sum(x, cell, [i, j, k]);
+                        ys[local] = f(cell, ax);
                     }
                 }
             });
