@@ -56,6 +56,7 @@ pub fn all_benches() -> Vec<BenchCase> {
     let mut b = Vec::new();
     b.extend(crate::cases::mesh_bench::benches());
     b.extend(crate::cases::dem_bench::benches());
+    b.extend(crate::cases::fluid_bench::benches());
     b
 }
 

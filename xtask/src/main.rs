@@ -3,8 +3,9 @@
 //! - `cargo xtask validate [--quick] [--case GLOB] [--list]` runs the registered
 //!   verification and validation cases and writes `target/validation/report.json` and
 //!   `report.md` (with PNG charts); it exits non-zero when a metric fails.
-//! - `cargo xtask bench [GROUP] [--quick]` measures throughput (release build) and writes
-//!   `target/bench/report.json`, `report.md` and charts.
+//! - `cargo xtask bench [GROUP|GLOB] [--quick]` measures throughput (release build) and
+//!   writes `target/bench/report.json`, `report.md` and charts; `GROUP` is `mesh`, `dem`
+//!   or `fluid`, a `GLOB` such as `fluid/interfoam` picks benchmarks by name.
 //! - `cargo xtask deps` checks the dependency direction of DESIGN.md against
 //!   `cargo metadata`.
 
@@ -26,8 +27,9 @@ const USAGE: &str = "usage: cargo xtask <command>
 commands:
   validate [--quick] [--case GLOB] [--list]
                  run verification and validation cases; write target/validation/report.{json,md}
-  bench [GROUP] [--quick]
+  bench [GROUP|GLOB] [--quick]
                  measure throughput (release build); write target/bench/report.{json,md}
+                 (GROUP: mesh, dem, fluid; GLOB: e.g. fluid/interfoam)
   deps           check the crate dependency direction of DESIGN.md";
 
 fn main() -> ExitCode {
@@ -200,9 +202,9 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
     let benches: Vec<_> = bench::all_benches()
         .into_iter()
         .filter(|b| {
-            group
-                .as_ref()
-                .is_none_or(|g| b.name.starts_with(&format!("{g}/")))
+            group.as_ref().is_none_or(|g| {
+                b.name.starts_with(&format!("{g}/")) || glob::matches(g, b.name)
+            })
         })
         .collect();
     if benches.is_empty() {

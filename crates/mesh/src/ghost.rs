@@ -72,15 +72,18 @@ pub fn liquid_fraction_bc(kind: &PatchKind, _side: Side, _t: Real) -> Bc {
 }
 
 /// Velocity component normal to the side: 0 at walls, the inward speed at an inlet
-/// (`speed(t)` along the inward normal, i.e. `−speed·outward_sign`), zero gradient at an
-/// outlet.
+/// (`speed(t)` along the inward normal, i.e. `−speed·outward_sign`); at a pressure
+/// outlet the boundary face is a solver unknown (the projection sets the outflow, and any
+/// backflow, from the outlet pressure), so [`Bc::Extrapolate`] keeps it and continues its
+/// slope into the ghosts.
 pub fn normal_velocity_bc(kind: &PatchKind, side: Side, t: Real) -> Bc {
     match kind {
         PatchKind::NoSlipWall | PatchKind::FreeSlipWall => Bc::Dirichlet(0.0),
         PatchKind::VelocityInlet { speed, .. } => {
             Bc::Dirichlet(-side.outward_sign() * speed.eval(t))
         }
-        PatchKind::PressureOutlet { .. } | PatchKind::Periodic => Bc::Neumann(0.0),
+        PatchKind::PressureOutlet { .. } => Bc::Extrapolate,
+        PatchKind::Periodic => Bc::Neumann(0.0),
     }
 }
 

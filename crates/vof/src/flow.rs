@@ -11,10 +11,10 @@
 //! [`crate::TimeStepControl`].
 //!
 //! Velocity boundary conditions come from the mesh's ghost fill with the mesh's
-//! [`velocity_bc`] rule, with two additions: the tangential velocity of a no-slip wall
-//! may be set per side ([`FlowParams::wall_velocity`], a moving lid), and the normal
-//! velocity on a pressure outlet is a solver unknown ([`Bc::Extrapolate`] keeps it), so
-//! that the outflow and any backflow follow from the pressure.
+//! [`velocity_bc`] rule (the normal velocity on a pressure outlet is a solver unknown
+//! that [`Bc::Extrapolate`] keeps, so the outflow and any backflow follow from the
+//! pressure), with one addition: the tangential velocity of a no-slip wall may be set
+//! per side ([`FlowParams::wall_velocity`], a moving lid).
 
 use sluice_mesh::{
     Axis, Bc, Boundaries, CellField, FaceVelocity, Field, Grid, Location, PatchKind, Side,
@@ -149,7 +149,6 @@ fn flow_velocity_rule(
     wall: [[f64; 3]; 6],
 ) -> impl Fn(&PatchKind, Side, f64) -> Bc + Copy {
     move |kind, side, t| match kind {
-        PatchKind::PressureOutlet { .. } if side.axis() == component => Bc::Extrapolate,
         PatchKind::NoSlipWall if side.axis() != component => {
             Bc::Dirichlet(wall[side as usize][component.index()])
         }

@@ -319,3 +319,53 @@ fn multigrid_coarsens_only_active_axes() {
     let mg = sluice_vof::Multigrid::new(&op, 1);
     assert_eq!(mg.level_cells(), vec![[16, 16, 16], [8, 8, 8], [4, 4, 4]]);
 }
+
+#[test]
+fn multigrid_coarsens_odd_counts_and_stays_symmetric() {
+    // The dam break's 160 × 50 and 80 × 25 grids, and an odd 3-D box.
+    let g = grid([80, 1, 25]);
+    let op = PoissonOperator::new(&g, &boundaries(&g, true, false)).unwrap();
+    let mg = sluice_vof::Multigrid::new(&op, 2);
+    assert_eq!(
+        mg.level_cells(),
+        vec![[80, 1, 25], [40, 1, 13], [20, 1, 7], [10, 1, 4]]
+    );
+    for n in [[80, 1, 25], [15, 9, 13]] {
+        let g = grid(n);
+        for outlet in [true, false] {
+            let b = boundaries(&g, outlet, false);
+            let beta = jump_beta(&g);
+            let mut op = PoissonOperator::new(&g, &b).unwrap();
+            op.refresh(&beta, &b, 0.0).unwrap();
+            let mg = sluice_vof::Multigrid::new(&op, 2);
+            assert!(mg.level_count() >= 2, "{n:?}: {:?}", mg.level_cells());
+            // ⟨B r₁, r₂⟩ = ⟨r₁, B r₂⟩: CG needs a symmetric preconditioner; round-off
+            // of the sweeps sets the tolerance.
+            let mut rng = ChaCha8Rng::seed_from_u64(3);
+            let mut r1: Vec<f64> = (0..op.len()).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let mut r2: Vec<f64> = (0..op.len()).map(|_| rng.random_range(-1.0..1.0)).collect();
+            if !outlet {
+                // A closed box: right-hand sides in the range of A (zero mean).
+                for r in [&mut r1, &mut r2] {
+                    let m = r.iter().sum::<f64>() / r.len() as f64;
+                    r.iter_mut().for_each(|v| *v -= m);
+                }
+            }
+            let (mut z1, mut z2) = (vec![0.0; op.len()], vec![0.0; op.len()]);
+            mg.apply(&r1, &mut z1);
+            mg.apply(&r2, &mut z2);
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+            let (a, b2) = (dot(&z1, &r2), dot(&r1, &z2));
+            assert!(
+                (a - b2).abs() <= 1e-10 * dot(&z1, &r1).abs(),
+                "{n:?} outlet={outlet}: {a} vs {b2}"
+            );
+            assert!(dot(&z1, &r1) > 0.0);
+        }
+    }
+    // Odd grids converge about as fast as even ones.
+    let odd = iterations([161, 1, 51], PreconditionerKind::Multigrid);
+    let even = iterations([160, 1, 48], PreconditionerKind::Multigrid);
+    eprintln!("mg 161 × 51 {odd}, 160 × 48 {even}");
+    assert!(odd <= 2 * even, "odd {odd} vs even {even} iterations");
+}

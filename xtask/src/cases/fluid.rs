@@ -626,26 +626,59 @@ fn table(text: &str, name: &str) -> Result<Vec<(f64, f64)>, String> {
 }
 
 /// One dam-break run: the front and residual-height histories in the paper's units.
-struct DamRun {
-    cells_per_a: usize,
-    front: Vec<(f64, f64)>,
-    height: Vec<(f64, f64)>,
-    drift: f64,
-    steps: u64,
-    cells: usize,
-    seconds: f64,
+pub(crate) struct DamRun {
+    /// Cells across the column width a.
+    pub cells_per_a: usize,
+    /// Front Z = x/a against T = t√(2g/a).
+    pub front: Vec<(f64, f64)>,
+    /// Residual height H = h/(2a) against τ = t√(g/a).
+    pub height: Vec<(f64, f64)>,
+    /// Relative liquid-volume drift at the end.
+    pub drift: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Cells of the grid.
+    pub cells: usize,
+    /// Wall time of the stepping (s).
+    pub seconds: f64,
+    /// Wall time inside the pressure solves (s).
+    pub pressure_seconds: f64,
+}
+
+/// The column width a of Martin & Moyce's n² = 2 case (m).
+pub(crate) const DAM_A: f64 = 0.05715;
+
+/// The surge-front position x (m) on a floor row of `n` cells of size `h` whose γ is
+/// `gamma(i)`: the last cell with γ > 0.5 and the γ = 0.5 crossing interpolated between
+/// its centre and the next, `x = x_i + h (γ_i − 0.5)/(γ_i − γ_{i+1})`.
+pub(crate) fn floor_front(n: usize, h: f64, gamma: impl Fn(usize) -> f64) -> f64 {
+    let mut x = 0.0;
+    for i in 0..n {
+        let gi = gamma(i);
+        if gi > 0.5 {
+            x = if i + 1 < n {
+                (i as f64 + 0.5) * h + h * (gi - 0.5) / (gi - gamma(i + 1))
+            } else {
+                n as f64 * h
+            };
+        }
+    }
+    x
+}
+
+/// Martin & Moyce's Table 2 (front) as (T, Z).
+pub(crate) fn martin_moyce_front() -> Result<Vec<(f64, f64)>, String> {
+    table(MM_FRONT, "surge front")
 }
 
 /// Water column a wide and 2a high at the left wall of a tank 8a × 2.5a (the geometry
 /// of `examples/dam-break-2d.ron`: water 998.2 kg/m³, air 1.2 kg/m³, walls, pressure
 /// outlet on top, CFL 0.3, Δt ≤ 1 ms), a/`cells_per_a` cells, to time `t_end`.
 ///
-/// Front: on the floor row, the last cell `i` with γ > 0.5 and the γ = 0.5 crossing
-/// interpolated between its centre and the next, `x = x_i + h (γ_i − 0.5)/(γ_i − γ_{i+1})`
-/// (the right face of cell `i` for a sharp front). Residual height: `Σ_k γ h` in the
-/// column at the left wall.
-fn run_dam_break(cells_per_a: usize, t_end: f64) -> Result<DamRun, String> {
-    let a = 0.05715;
+/// Front: [`floor_front`] on the floor row. Residual height: `Σ_k γ h` in the column at
+/// the left wall.
+pub(crate) fn run_dam_break(cells_per_a: usize, t_end: f64) -> Result<DamRun, String> {
+    let a = DAM_A;
     let h = a / cells_per_a as f64;
     let (nx, nz) = (8 * cells_per_a, (2.5 * cells_per_a as f64).round() as usize);
     let g = Grid::from_extent([0.0; 3], [nx as f64 * h, 0.01, nz as f64 * h], [nx, 1, nz])
@@ -681,23 +714,15 @@ fn run_dam_break(cells_per_a: usize, t_end: f64) -> Result<DamRun, String> {
     let mut front = vec![(0.0, 1.0)];
     let mut height = vec![(0.0, 1.0)];
     let start = Instant::now();
+    let mut pressure_seconds = 0.0;
     while m.time() < t_end {
         let dt = control.next(&m.max_dt().all());
-        m.step(dt, &Forcing::default())
+        let info = m
+            .step(dt, &Forcing::default())
             .map_err(|e| format!("{cells_per_a} cells per a: {e}"))?;
+        pressure_seconds += info.flow.pressure.seconds;
         let gm = m.liquid_fraction();
-        let mut x = 0.0;
-        for i in 0..nx {
-            let gi = gm.get(i as isize, 0, 0);
-            if gi > 0.5 {
-                x = if i + 1 < nx {
-                    let gn = gm.get(i as isize + 1, 0, 0);
-                    g.centre_coordinate(Axis::X, i) + h * (gi - 0.5) / (gi - gn)
-                } else {
-                    g.face_coordinate(Axis::X, nx)
-                };
-            }
-        }
+        let x = floor_front(nx, h, |i| gm.get(i as isize, 0, 0));
         let mut col = 0.0;
         for k in 0..nz {
             col += gm.get(0, 0, k as isize) * h;
@@ -713,12 +738,18 @@ fn run_dam_break(cells_per_a: usize, t_end: f64) -> Result<DamRun, String> {
         steps: m.flow().steps(),
         cells: nx * nz,
         seconds: start.elapsed().as_secs_f64(),
+        pressure_seconds,
     })
 }
 
 /// Mean |sim − ref| over the reference points with x ≤ `x_max`, the simulation shifted
 /// by `shift` along x (its point (x, y) plotted at x + shift).
-fn mean_deviation(sim: &[(f64, f64)], reference: &[(f64, f64)], shift: f64, x_max: f64) -> f64 {
+pub(crate) fn mean_deviation(
+    sim: &[(f64, f64)],
+    reference: &[(f64, f64)],
+    shift: f64,
+    x_max: f64,
+) -> f64 {
     let (mut sum, mut n) = (0.0, 0.0);
     for &(x, y) in reference.iter().filter(|p| p.0 <= x_max) {
         let xs = x - shift;
@@ -737,7 +768,7 @@ fn dam_break(mode: Mode) -> Result<Outcome, String> {
         Mode::Quick => (&[5, 10], 0.24),
         Mode::Full => (&[10, 20, 40], 0.24),
     };
-    let front_ref = table(MM_FRONT, "surge front")?;
+    let front_ref = martin_moyce_front()?;
     let height_ref = table(MM_HEIGHT, "residual height")?;
     let shift = 0.175;
     let tau_shift = shift / 2f64.sqrt();

@@ -3,6 +3,8 @@
 pub mod dem;
 pub mod dem_bench;
 pub mod fluid;
+pub mod fluid_bench;
+pub mod interfoam;
 pub mod mesh;
 pub mod mesh_bench;
 

@@ -181,6 +181,7 @@ impl PcgSolver {
     }
 
     fn run(&mut self) -> Result<SolveInfo, SolveError> {
+        let start = std::time::Instant::now();
         let b_norm = self.b.norm_l2();
         let mut h = self.history.lock().unwrap_or_else(|e| e.into_inner());
         h.clear();
@@ -216,6 +217,7 @@ impl PcgSolver {
                 iterations: info.iter_count,
                 residual: info.rel_residual,
                 initial_residual,
+                seconds: start.elapsed().as_secs_f64(),
             }),
             Err(CgError::NoConvergence { rel_residual, .. }) => Err(SolveError::NoConvergence {
                 iterations: self.params.max_iters,

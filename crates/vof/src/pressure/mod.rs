@@ -93,6 +93,9 @@ pub struct SolveInfo {
     pub residual: f64,
     /// Initial relative residual of the warm start, `‖b − A p₀‖₂ / ‖b‖₂`.
     pub initial_residual: f64,
+    /// Wall time of the solve (s): for the benchmarks' share of time in the pressure
+    /// equation, never for a decision of the solver.
+    pub seconds: f64,
 }
 
 /// A method for the pressure equation `∇·(β∇p) = f`.

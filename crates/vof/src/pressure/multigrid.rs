@@ -1,12 +1,14 @@
 //! Geometric multigrid V-cycle used as a fixed SPD preconditioner for CG.
 //!
 //! Levels halve every active axis (flat axes stay flat, so a 2-D `ny = 1` grid coarsens
-//! in x and z only) while all active counts are even and at least 4 and the level has
-//! more than 64 cells. Coarse operators are rediscretised: a coarse face takes the mean
-//! of the fine face conductances it covers (face averaging), which carries a variable
-//! `β = ε/ρ` with jumps and the Dirichlet faces of pressure outlets down the hierarchy.
-//! Restriction averages the `2^d` children, prolongation injects (piecewise constant),
-//! so prolongation is a multiple of the transpose of restriction.
+//! in x and z only; an odd count `n` gives `⌈n/2⌉`, the last coarse cell covering one
+//! fine cell) while all active counts are at least 4 and the level has more than 64
+//! cells. Coarse operators are rediscretised: a coarse face takes the mean of the fine
+//! face conductances it covers (face averaging), which carries a variable `β = ε/ρ` with
+//! jumps and the Dirichlet faces of pressure outlets down the hierarchy. Restriction is
+//! `2^{-d}` times the sum of the children, prolongation injects (piecewise constant), so
+//! restriction is a constant multiple of the transpose of prolongation, also where a
+//! coarse cell has fewer than `2^d` children.
 //!
 //! Smoother: red–black Gauss–Seidel, `ν` sweeps red→black before the coarse correction
 //! and `ν` sweeps black→red after it; with the zero initial guess, fixed sweep counts
@@ -235,7 +237,8 @@ fn coarse_index(fine: [usize; 3], active: [bool; 3]) -> [usize; 3] {
     [0, 1, 2].map(|a| if active[a] { fine[a] / 2 } else { fine[a] })
 }
 
-/// Coarse residual: the mean of the `2^d` children.
+/// Coarse residual: `2^{-d}` times the sum of the children (the mean of the `2^d`
+/// children where all exist).
 fn restrict(fine: &Stencil, coarse: &Stencil, r: &[f64], out: &mut [f64]) {
     let nf = fine.n;
     let nc = coarse.n;
@@ -247,12 +250,12 @@ fn restrict(fine: &Stencil, coarse: &Stencil, r: &[f64], out: &mut [f64]) {
         .enumerate()
         .for_each(|(kc, os)| {
             os.fill(0.0);
-            let ks: &[usize] = if fine.active[2] {
-                &[2 * kc, 2 * kc + 1]
+            let ks = if fine.active[2] {
+                2 * kc..(2 * kc + 2).min(nf[2])
             } else {
-                &[kc]
+                kc..kc + 1
             };
-            for &k in ks {
+            for k in ks {
                 for j in 0..nf[1] {
                     for i in 0..nf[0] {
                         let c = coarse_index([i, j, k], fine.active);

@@ -57,16 +57,20 @@ impl Conductance {
         ijk[0] + d[0] * (ijk[1] + d[1] * ijk[2])
     }
 
-    /// Whether every active axis can be halved (even, at least 4 cells).
+    /// Whether every active axis can be halved (at least 4 cells; an odd count is
+    /// rounded up, its last coarse cell covering one fine cell) and the level is larger
+    /// than 64 cells.
     pub fn can_coarsen(&self) -> bool {
-        (0..3).all(|a| !self.active[a] || (self.n[a] % 2 == 0 && self.n[a] >= 4))
-            && self.n.iter().product::<usize>() > 64
+        (0..3).all(|a| !self.active[a] || self.n[a] >= 4) && self.n.iter().product::<usize>() > 64
     }
 
-    /// The conductances of the grid with every active axis halved: each coarse face
-    /// takes the mean of the fine faces it covers (face averaging).
+    /// The conductances of the grid with every active axis halved (`⌈n/2⌉` cells of
+    /// `2h`): each coarse face takes the mean of the fine faces it covers (face
+    /// averaging). With an odd count the last coarse cell is treated as a full `2h` cell
+    /// although it covers one fine cell: the level is a preconditioner, and the operator
+    /// stays a symmetric graph Laplacian with non-negative weights.
     pub fn coarsen(&self) -> Conductance {
-        let f = |a: usize, v: usize| if self.active[a] { v / 2 } else { v };
+        let f = |a: usize, v: usize| if self.active[a] { v.div_ceil(2) } else { v };
         let n = [f(0, self.n[0]), f(1, self.n[1]), f(2, self.n[2])];
         let h = [0, 1, 2].map(|a| {
             if self.active[a] {
@@ -95,7 +99,9 @@ impl Conductance {
     }
 
     /// Face averaging into the storage of a coarse level made by [`Conductance::coarsen`]
-    /// (no allocation).
+    /// (no allocation). Coarse face `c` along `a` sits on fine face `min(2c, n_a)` (the
+    /// boundary face when `n_a` is odd); across it, the fine faces of the children that
+    /// exist are averaged.
     pub fn coarsen_into(&self, coarse: &mut Conductance) {
         let n = coarse.n;
         for a in 0..3 {
@@ -123,15 +129,19 @@ impl Conductance {
                                 base[b] = 2 * c[b];
                             }
                         }
-                        let mut s = 0.0;
+                        base[a] = base[a].min(self.n[a]);
+                        let (mut s, mut count) = (0.0, 0usize);
                         for m in 0..children {
                             let mut fi = base;
                             for (t, &b) in tang[..nt].iter().enumerate() {
                                 fi[b] += (m >> t) & 1;
                             }
-                            s += self.beta[a][Self::face(self.n, a, fi)];
+                            if tang[..nt].iter().all(|&b| fi[b] < self.n[b]) {
+                                s += self.beta[a][Self::face(self.n, a, fi)];
+                                count += 1;
+                            }
                         }
-                        out[Self::face(n, a, c)] = s / children as f64;
+                        out[Self::face(n, a, c)] = s / count as f64;
                     }
                 }
             }
