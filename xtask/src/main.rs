@@ -95,10 +95,16 @@ fn validate(args: &[String]) -> Result<bool, String> {
     let dir = workspace::target_dir().join("validation");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut reports = Vec::new();
+    // Cases run on a worker of a rayon pool (RAYON_NUM_THREADS or one thread a core):
+    // called from the main thread, every parallel loop would hand its work to the pool
+    // and wait, which costs more than the work of a small grid.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .build()
+        .map_err(|e| format!("rayon pool: {e}"))?;
     for case in &cases {
         eprint!("{:36} ", case.name);
         let t = Instant::now();
-        let outcome = (case.run)(mode);
+        let outcome = pool.install(|| (case.run)(mode));
         let wall_s = t.elapsed().as_secs_f64();
         let r = match outcome {
             Ok(out) => {
@@ -202,9 +208,9 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
     let benches: Vec<_> = bench::all_benches()
         .into_iter()
         .filter(|b| {
-            group.as_ref().is_none_or(|g| {
-                b.name.starts_with(&format!("{g}/")) || glob::matches(g, b.name)
-            })
+            group
+                .as_ref()
+                .is_none_or(|g| b.name.starts_with(&format!("{g}/")) || glob::matches(g, b.name))
         })
         .collect();
     if benches.is_empty() {

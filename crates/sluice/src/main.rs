@@ -29,7 +29,7 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         }
-        Some("run") if args.len() == 2 => match run(&args[1]) {
+        Some("run") if args.len() == 2 => match in_pool(|| run(&args[1])) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -56,6 +56,17 @@ fn main() -> ExitCode {
             eprintln!("unknown command '{other}'\n\n{USAGE}");
             ExitCode::from(2)
         }
+    }
+}
+
+/// Runs `f` on a worker of a rayon pool (RAYON_NUM_THREADS or one thread a core), so
+/// that the solvers' parallel loops start on a pool thread instead of handing every loop
+/// from the main thread to the pool and waiting (a cost larger than the work of a small
+/// grid or bed). Without a pool, `f` runs here.
+fn in_pool<T: Send>(f: impl FnOnce() -> T + Send) -> T {
+    match rayon::ThreadPoolBuilder::new().build() {
+        Ok(pool) => pool.install(f),
+        Err(_) => f(),
     }
 }
 

@@ -643,6 +643,8 @@ pub(crate) struct DamRun {
     pub seconds: f64,
     /// Wall time inside the pressure solves (s).
     pub pressure_seconds: f64,
+    /// CG iterations of all the pressure solves.
+    pub pressure_iterations: usize,
 }
 
 /// The column width a of Martin & Moyce's n² = 2 case (m).
@@ -715,12 +717,14 @@ pub(crate) fn run_dam_break(cells_per_a: usize, t_end: f64) -> Result<DamRun, St
     let mut height = vec![(0.0, 1.0)];
     let start = Instant::now();
     let mut pressure_seconds = 0.0;
+    let mut pressure_iterations = 0;
     while m.time() < t_end {
         let dt = control.next(&m.max_dt().all());
         let info = m
             .step(dt, &Forcing::default())
             .map_err(|e| format!("{cells_per_a} cells per a: {e}"))?;
         pressure_seconds += info.flow.pressure.seconds;
+        pressure_iterations += info.flow.pressure.iterations;
         let gm = m.liquid_fraction();
         let x = floor_front(nx, h, |i| gm.get(i as isize, 0, 0));
         let mut col = 0.0;
@@ -739,6 +743,7 @@ pub(crate) fn run_dam_break(cells_per_a: usize, t_end: f64) -> Result<DamRun, St
         cells: nx * nz,
         seconds: start.elapsed().as_secs_f64(),
         pressure_seconds,
+        pressure_iterations,
     })
 }
 

@@ -53,11 +53,12 @@ fn dam_break_2d(quick: bool) -> BenchResult {
     for &c in sizes {
         let r = run_dam_break(c, t_end_2d())?;
         eprintln!(
-            "    a/{c}: {} cells, {} steps, {:.2} s ({:.0} % pressure)",
+            "    a/{c}: {} cells, {} steps, {:.2} s ({:.0} % pressure, {:.1} CG iterations a step)",
             r.cells,
             r.steps,
             r.seconds,
-            100.0 * r.pressure_seconds / r.seconds
+            100.0 * r.pressure_seconds / r.seconds,
+            r.pressure_iterations as f64 / r.steps as f64
         );
         rows.extend(step_figures(
             &format!("dam-break-2d a/{c}"),

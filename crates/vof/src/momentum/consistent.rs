@@ -16,7 +16,7 @@
 
 use sluice_mesh::{Axis, FaceLocation, FaceVelocity, Field, StaggeredVector};
 
-use super::{AdvectionScheme, View, shift};
+use super::{AdvectionScheme, View};
 
 /// Writes `∇·(m_cv u_a)` (kg m⁻² s⁻²) for every component into `out`.
 pub fn mass_flux_advection(
@@ -72,26 +72,38 @@ fn cv_axis<L: FaceLocation>(
             }
         }
     };
+    // Storage positions: each flux reads two mass-flux samples and four samples of
+    // `u_a` along `b`, at fixed strides from the face's own position in each field.
     out.par_set_interior(|f| {
+        let pu = ua.index(f);
         let mut total = 0.0;
         for b in 0..3 {
             if !active[b] {
                 continue;
             }
+            let sb = ua.stride(b);
+            let mb = mass[b];
+            let pm = mb.index(f);
+            let (sm_b, sm_a) = (mb.stride(b), mb.stride(a));
             let flux_at = |lo: isize| -> f64 {
-                if b == a {
+                let mt = if b == a {
                     // Cell centre f + lo: between a-faces f + lo and f + lo + 1.
-                    let c = shift(f, a, lo);
-                    let mt = 0.5 * (mass[a].at(c) + mass[a].at(shift(c, a, 1)));
-                    let q = [-1, 0, 1, 2].map(|s| ua.at(shift(c, a, s)));
-                    carried(mt, q)
+                    0.5 * (mb.get(pm + lo * sm_b) + mb.get(pm + (lo + 1) * sm_b))
                 } else {
                     // Edge at b-face index f_b + lo + 1, between cells f − e_a and f.
-                    let fb = shift(f, b, lo + 1);
-                    let mt = 0.5 * (mass[b].at(fb) + mass[b].at(shift(fb, a, -1)));
-                    let q = [-1, 0, 1, 2].map(|s| ua.at(shift(f, b, lo + s)));
-                    carried(mt, q)
-                }
+                    let p = pm + (lo + 1) * sm_b;
+                    0.5 * (mb.get(p) + mb.get(p - sm_a))
+                };
+                let q0 = pu + (lo - 1) * sb;
+                carried(
+                    mt,
+                    [
+                        ua.get(q0),
+                        ua.get(q0 + sb),
+                        ua.get(q0 + 2 * sb),
+                        ua.get(q0 + 3 * sb),
+                    ],
+                )
             };
             total += (flux_at(0) - flux_at(-1)) / h[b];
         }

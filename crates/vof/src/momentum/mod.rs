@@ -40,7 +40,25 @@ impl<'a> View<'a> {
 
     #[inline]
     pub(crate) fn at(&self, i: [isize; 3]) -> f64 {
-        self.d[(self.o + i[0] * self.s[0] + i[1] * self.s[1] + i[2] * self.s[2]) as usize]
+        self.d[self.index(i) as usize]
+    }
+
+    /// The position of sample `i` in the storage, for [`View::get`].
+    #[inline]
+    pub(crate) fn index(&self, i: [isize; 3]) -> isize {
+        self.o + i[0] * self.s[0] + i[1] * self.s[1] + i[2] * self.s[2]
+    }
+
+    /// The sample at storage position `p` (from [`View::index`] plus stride multiples).
+    #[inline]
+    pub(crate) fn get(&self, p: isize) -> f64 {
+        self.d[p as usize]
+    }
+
+    /// The storage stride along axis `a`.
+    #[inline]
+    pub(crate) fn stride(&self, a: usize) -> isize {
+        self.s[a]
     }
 }
 

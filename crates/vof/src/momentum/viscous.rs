@@ -9,7 +9,7 @@
 
 use sluice_mesh::{Axis, CellField, FaceLocation, FaceVelocity, Field};
 
-use super::{View, shift};
+use super::View;
 
 /// Writes the viscous force per unit volume for every component of `u` into `out`
 /// (every face sample; flat components zero). `mu` is the cell viscosity with ghosts
@@ -32,28 +32,39 @@ fn viscous_axis<L: FaceLocation>(u: &FaceVelocity, mu: &CellField, out: &mut Fie
     let ua = comps[a];
     let h = grid.spacing();
     let active = Axis::ALL.map(|b| grid.is_active(b));
+    // Storage positions: every sample is at a fixed stride from the face's position in
+    // its own field (`u_a`, `u_b`, μ).
     out.par_set_interior(|f| {
+        let pa = ua.index(f);
+        let pm = m.index(f);
         let mut total = 0.0;
         for b in 0..3 {
             if !active[b] {
                 continue;
             }
             if b == a {
-                let tau = |c: [isize; 3]| 2.0 * m.at(c) * (ua.at(shift(c, a, 1)) - ua.at(c)) / h[a];
-                total += (tau(f) - tau(shift(f, a, -1))) / h[a];
+                let (su, sm) = (ua.stride(a), m.stride(a));
+                let tau = |lo: isize| {
+                    let (pu, pc) = (pa + lo * su, pm + lo * sm);
+                    2.0 * m.get(pc) * (ua.get(pu + su) - ua.get(pu)) / h[a]
+                };
+                total += (tau(0) - tau(-1)) / h[a];
             } else {
                 let ub = comps[b];
+                let pb = ub.index(f);
+                let (sub, sua) = (ua.stride(b), ub.stride(a));
+                let (smb, sma) = (m.stride(b), m.stride(a));
+                let sbb = ub.stride(b);
                 // Edge at b-face index f_b + lo (lo = 0: low edge, 1: high edge).
                 let tau = |lo: isize| {
-                    let e = shift(f, b, lo);
-                    let below = shift(e, b, -1);
-                    let mu_e = 0.25
-                        * (m.at(e)
-                            + m.at(below)
-                            + m.at(shift(e, a, -1))
-                            + m.at(shift(below, a, -1)));
-                    let dua = (ua.at(e) - ua.at(below)) / h[b];
-                    let dub = (ub.at(e) - ub.at(shift(e, a, -1))) / h[a];
+                    let e = pm + lo * smb;
+                    let below = e - smb;
+                    let mu_e =
+                        0.25 * (m.get(e) + m.get(below) + m.get(e - sma) + m.get(below - sma));
+                    let eu = pa + lo * sub;
+                    let dua = (ua.get(eu) - ua.get(eu - sub)) / h[b];
+                    let eb = pb + lo * sbb;
+                    let dub = (ub.get(eb) - ub.get(eb - sua)) / h[a];
                     mu_e * (dua + dub)
                 };
                 total += (tau(1) - tau(0)) / h[b];

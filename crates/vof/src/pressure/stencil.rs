@@ -265,19 +265,41 @@ impl Stencil {
         (lo, hi)
     }
 
-    /// `Σ_nb w_nb x_nb` at `cell` (the off-diagonal part, sign flipped).
+    /// Neighbour offsets along y and z of the row `(j, k)`, constant along it (x is
+    /// handled per cell by [`Self::off_sum`]).
     #[inline]
-    pub fn off_sum(&self, x: &[f64], cell: usize, ijk: [usize; 3]) -> f64 {
+    fn row_offsets(&self, j: usize, k: usize) -> [(isize, isize); 3] {
         let n = self.n;
         let strides = [1, n[0], n[0] * n[1]];
-        let mut s = 0.0;
-        for a in 0..3 {
-            if !self.active[a] {
-                continue;
+        let mut o = [(0, 0); 3];
+        for (a, s) in [(1, j), (2, k)] {
+            if self.active[a] {
+                o[a] = Self::neighbours(s, n[a], strides[a], self.periodic[a]);
             }
-            let (lo, hi) = Self::neighbours(ijk[a], n[a], strides[a], self.periodic[a]);
-            let c = cell as isize;
-            s += self.lo[a][cell] * x[(c + lo) as usize] + self.hi[a][cell] * x[(c + hi) as usize];
+        }
+        o
+    }
+
+    /// `Σ_nb w_nb x_nb` at `cell` = `(i, j, k)` (the off-diagonal part, sign flipped),
+    /// with the row's y and z offsets `o` from [`Self::row_offsets`]. The sum runs over
+    /// the axes in order, as every kernel of the stencil does.
+    #[inline(always)]
+    fn off_sum(&self, x: &[f64], cell: usize, i: usize, o: &[(isize, isize); 3]) -> f64 {
+        let c = cell as isize;
+        let mut s = 0.0;
+        if self.active[0] {
+            let (lo, hi) = if i > 0 && i + 1 < self.n[0] {
+                (-1, 1)
+            } else {
+                Self::neighbours(i, self.n[0], 1, self.periodic[0])
+            };
+            s += self.lo[0][cell] * x[(c + lo) as usize] + self.hi[0][cell] * x[(c + hi) as usize];
+        }
+        for (a, &(lo, hi)) in o.iter().enumerate().skip(1) {
+            if self.active[a] {
+                s += self.lo[a][cell] * x[(c + lo) as usize]
+                    + self.hi[a][cell] * x[(c + hi) as usize];
+            }
         }
         s
     }
@@ -302,22 +324,49 @@ impl Stencil {
             .enumerate()
             .for_each(|(k, ys)| {
                 for j in 0..n[1] {
+                    let o = self.row_offsets(j, k);
                     for i in 0..n[0] {
                         let local = i + n[0] * j;
                         let cell = local + slab * k;
-                        let ax = self.diag[cell] * x[cell] - self.off_sum(x, cell, [i, j, k]);
+                        let ax = self.diag[cell] * x[cell] - self.off_sum(x, cell, i, &o);
                         ys[local] = f(cell, ax);
                     }
                 }
             });
     }
 
-    /// One red–black Gauss–Seidel half sweep over the cells of `colour` (`(i+j+k) % 2`):
-    /// new values go to `tmp` then back to `x`, so the update reads only the other colour
-    /// and is the same for any thread count.
+    /// The Gauss–Seidel value of `cell` from its neighbours in `x`.
+    #[inline(always)]
+    fn relaxed(&self, b: &[f64], x: &[f64], cell: usize, i: usize, o: &[(isize, isize); 3]) -> f64 {
+        let d = self.diag[cell];
+        if d > 0.0 {
+            (b[cell] + self.off_sum(x, cell, i, o)) / d
+        } else {
+            0.0
+        }
+    }
+
+    /// One red–black Gauss–Seidel half sweep over the cells of `colour` (`(i+j+k) % 2`).
+    /// A cell's update reads only cells of the other colour, so updating in place gives
+    /// the same values in any order: on one thread (or a grid of one parallel task) the
+    /// sweep runs in place; otherwise new values go to `tmp` per slab and then back to
+    /// `x`. The result is the same for any thread count.
     pub fn gauss_seidel_colour(&self, b: &[f64], x: &mut [f64], tmp: &mut [f64], colour: usize) {
         let n = self.n;
         let slab = n[0] * n[1];
+        if rayon::current_num_threads() == 1 || n[2] <= min_slabs(slab) {
+            for k in 0..n[2] {
+                for j in 0..n[1] {
+                    let o = self.row_offsets(j, k);
+                    let start = (colour + j + k) % 2;
+                    for i in (start..n[0]).step_by(2) {
+                        let cell = i + n[0] * j + slab * k;
+                        x[cell] = self.relaxed(b, x, cell, i, &o);
+                    }
+                }
+            }
+            return;
+        }
         {
             let xr: &[f64] = x;
             tmp.par_chunks_mut(slab)
@@ -325,16 +374,11 @@ impl Stencil {
                 .enumerate()
                 .for_each(|(k, ts)| {
                     for j in 0..n[1] {
+                        let o = self.row_offsets(j, k);
                         let start = (colour + j + k) % 2;
                         for i in (start..n[0]).step_by(2) {
                             let local = i + n[0] * j;
-                            let cell = local + slab * k;
-                            let d = self.diag[cell];
-                            ts[local] = if d > 0.0 {
-                                (b[cell] + self.off_sum(xr, cell, [i, j, k])) / d
-                            } else {
-                                0.0
-                            };
+                            ts[local] = self.relaxed(b, xr, local + slab * k, i, &o);
                         }
                     }
                 });
