@@ -19,9 +19,13 @@
 //! ```
 
 mod build;
+mod flow_run;
 mod plan;
 mod simulation;
 
+pub use flow_run::{
+    FLOW_DIAGNOSTICS, FlowProgress, FlowSimulation, REGION_SAMPLES, initial_liquid_fraction,
+};
 pub use plan::{
     BYTES_PER_CELL_COUPLING, BYTES_PER_CELL_FLOW, BYTES_PER_CELL_INTERFACE, BYTES_PER_PARTICLE,
     CouplingModel, DemModel, FluidModel, Plan, PlanError, check,

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 const USAGE: &str = "sluice — gas–liquid–solid flow simulation
 
 usage:
-  sluice run SCENE.ron                   run a scene (DEM-only scenes in this release)
+  sluice run SCENE.ron                   run a scene (DEM-only, or gas–liquid without particles)
   sluice check SCENE.ron [SCENE.ron …]   validate scenes and print what each would model
   sluice help                            this text";
 
@@ -72,6 +72,9 @@ fn in_pool<T: Send>(f: impl FnOnce() -> T + Send) -> T {
 
 fn run(path: &str) -> Result<(), sluice::RunError> {
     let scene = sluice::io::load_scene(path)?;
+    if scene.has_fluid() {
+        return run_flow(scene, path);
+    }
     let mut sim = sluice::Simulation::new(scene, path)?;
     println!("{}", sim.plan());
     let dem = sim.dem();
@@ -98,6 +101,32 @@ fn run(path: &str) -> Result<(), sluice::RunError> {
         steps,
         steps * n / wall,
         sim.output_dir().join("particles.pvd").display()
+    );
+    Ok(())
+}
+
+/// Runs a gas–liquid scene without particles.
+fn run_flow(scene: sluice::io::Scene, path: &str) -> Result<(), sluice::RunError> {
+    let mut sim = sluice::FlowSimulation::new(scene, path)?;
+    println!("{}", sim.plan());
+    for n in sim.notices() {
+        println!("  note      {n}");
+    }
+    println!("  output    {}", sim.output_dir().display());
+    let cells = sim.model().flow().grid().cell_count() as f64;
+    let start = std::time::Instant::now();
+    sim.run(|p| {
+        println!(
+            "t = {:8.4} / {} s  steps {:7}  dt {:.2e} s  max speed {:.3e} m/s  liquid volume change {:+.1e}  wall {:7.1} s",
+            p.time, p.end_time, p.steps, p.dt, p.max_speed, p.volume_drift, p.wall_s
+        );
+    })?;
+    let wall = start.elapsed().as_secs_f64();
+    let steps = sim.model().flow().steps() as f64;
+    println!(
+        "done: {steps} steps in {wall:.1} s, {:.3e} cell-steps/s; ParaView: {}",
+        steps * cells / wall,
+        sim.output_dir().join("fields.pvd").display()
     );
     Ok(())
 }

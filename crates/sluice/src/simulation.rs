@@ -4,9 +4,10 @@
 //! intact: every VTK file and the `.pvd` index are replaced atomically and the CSV is
 //! appended row by row.
 //!
-//! Today a run covers DEM-only scenes (particles under gravity in a box); a scene with a
-//! fluid is planned by [`crate::Plan`] and refused by [`Simulation::new`] with
-//! [`RunError::Unsupported`] until the flow solver lands.
+//! [`Simulation`] runs DEM-only scenes (particles under gravity in a box);
+//! [`crate::FlowSimulation`] runs gas–liquid scenes without particles. A scene that
+//! couples particles to a fluid is planned by [`crate::Plan`] and refused with
+//! [`RunError::Unsupported`] until the coupled loop lands.
 
 use crate::{FluidModel, Plan, PlanError};
 use sluice_dem::{DemError, World};
@@ -38,6 +39,21 @@ pub enum RunError {
     /// Writing output failed.
     #[error("output: {0}")]
     Output(#[from] OutputError),
+    /// The flow solver refused the set-up or a step failed (the message names the
+    /// field and cell, or the pressure residual).
+    #[error(
+        "flow stopped at t = {time:.6} s after {step} steps: {source}; the last good output is at t = {last_output:.6} s"
+    )]
+    Flow {
+        /// Time (s).
+        time: f64,
+        /// Steps done.
+        step: u64,
+        /// Time of the last output written (s; NaN before the first).
+        last_output: f64,
+        /// What the solver said.
+        source: sluice_vof::FlowError,
+    },
     /// A particle left the domain through an open side.
     #[error(
         "particle {id} left the domain at t = {time:.6} s (step {step}) at ({x:.6}, {y:.6}, {z:.6}) m; the last good output is at t = {last_output:.6} s"
@@ -118,7 +134,7 @@ impl Simulation {
         let plan = Plan::new(&scene, origin)?;
         if plan.fluid != FluidModel::None {
             return Err(RunError::Unsupported(format!(
-                "{origin} models a fluid ({}); the flow solver is not available in this release, so only DEM-only scenes run (`sluice check` prints the plan)",
+                "{origin} models a fluid ({}): run it with `FlowSimulation` (the `sluice run` command picks it); `Simulation` runs DEM-only scenes",
                 plan.solvers().join(" → ")
             )));
         }

@@ -1,8 +1,9 @@
-//! `Simulation`: a DEM-only scene runs to its end time and leaves ParaView and CSV
-//! output; a scene it cannot run yet is refused with the reason.
+//! `Simulation` and `FlowSimulation`: a DEM-only scene and a gas–liquid scene run to
+//! their end time and leave ParaView and CSV output; a failing step stops the run and
+//! keeps what was written; a scene neither can run yet is refused with the reason.
 
 use sluice::io::output::read_csv;
-use sluice::{RunError, Simulation};
+use sluice::{FlowSimulation, RunError, Simulation};
 
 use std::path::PathBuf;
 
@@ -59,16 +60,128 @@ fn a_dem_scene_settles_and_writes_its_series() {
 }
 
 #[test]
-fn a_fluid_scene_is_refused_until_the_flow_solver_lands() {
+fn fluid_scenes_the_runners_cannot_take_are_refused_with_the_reason() {
     let dir = scene_dir("fluid");
-    let scene = load(
-        &dir,
-        "(domain: (size: (0.1, 0.01, 0.1), cells: (10, 1, 10)), fluids: (liquid: (density: 1000.0, viscosity: 1e-3)), end_time: 1.0)",
-    );
-    let err = Simulation::new(scene, "scene.ron").err().expect("refused");
+    let one_phase = "(domain: (size: (0.1, 0.01, 0.1), cells: (10, 1, 10)), fluids: (liquid: (density: 1000.0, viscosity: 1e-3)), end_time: 1.0)";
+    let err = Simulation::new(load(&dir, one_phase), "scene.ron")
+        .err()
+        .expect("refused");
     assert!(matches!(err, RunError::Unsupported(_)), "{err}");
-    assert!(err.to_string().contains("flow solver"), "{err}");
+    assert!(err.to_string().contains("FlowSimulation"), "{err}");
+    let err = FlowSimulation::new(load(&dir, one_phase), "scene.ron")
+        .err()
+        .expect("refused");
+    assert!(err.to_string().contains("single-phase"), "{err}");
+    let ilu = two_phase_tank("numerics: (pressure: (preconditioner: IncompleteCholesky)),");
+    let err = FlowSimulation::new(load(&dir, &ilu), "scene.ron")
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(err.contains("numerics.pressure.preconditioner"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Water 3 cm deep under air in a closed-sided 2-D tank open at the top.
+fn two_phase_tank(extra: &str) -> String {
+    format!(
+        r#"(domain: (size: (0.1, 0.01, 0.1), cells: (16, 1, 16)),
+            fluids: (liquid: (density: 998.2, viscosity: 1e-3), gas: (density: 1.2, viscosity: 1.85e-5)),
+            liquid_regions: [Below(height: 0.03125)],
+            boundaries: (z_max: PressureOutlet(pressure: 0.0)),
+            output: (directory: "out", interval: 0.01, probes: [(name: "floor", point: (0.05, 0.005, 0.001))]),
+            {extra}
+            end_time: 0.05)"#
+    )
+}
+
+#[test]
+fn a_tank_at_rest_stays_at_rest_and_writes_fields_diagnostics_and_probes() {
+    let dir = scene_dir("tank");
+    let mut sim = FlowSimulation::new(load(&dir, &two_phase_tank("")), "scene.ron").unwrap();
+    let mut last = None;
+    sim.run(|p| last = Some(*p)).unwrap();
+    let p = last.expect("progress");
+    assert!((p.time - 0.05).abs() < 1e-12, "ended at {}", p.time);
+    // Balanced gravity: the still tank stays still (hydrostatic case of issue 4) and
+    // the interface transport conserves the liquid to round-off.
+    assert!(p.max_speed < 1e-9, "{p:?}");
+    assert!(p.volume_drift.abs() < 1e-12, "{p:?}");
+    let pvd = std::fs::read_to_string(dir.join("out/fields.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 6, "t = 0 and 5 intervals");
+    let (header, rows) = read_csv(dir.join("out/diagnostics.csv")).unwrap();
+    assert_eq!(header[3], "liquid_volume [m3]");
+    assert_eq!(rows.len(), 6);
+    // 3.125 cm of water over 0.1 m × 0.01 m.
+    assert!(
+        (rows[0][3] - 0.03125 * 0.1 * 0.01).abs() < 1e-15,
+        "{rows:?}"
+    );
+    let (header, rows) = read_csv(dir.join("out/probes.csv")).unwrap();
+    assert_eq!(header[1], "floor_pressure [Pa]");
+    // The floor cell's centre is 3.125 mm above the floor, under 2.8125 cm of water
+    // and 6.875 cm of air (pressure 0 at the outlet face).
+    let expected = 998.2 * 9.81 * (0.03125 - 0.003125) + 1.2 * 9.81 * (0.1 - 0.03125);
+    let last_row = rows.last().unwrap();
+    assert!(
+        (last_row[1] - expected).abs() < 1e-6 * expected,
+        "floor pressure {} vs {expected}",
+        last_row[1]
+    );
+    // γ stays 1 up to Δt × the projection's divergence residual (vof docs).
+    assert!((last_row[2] - 1.0).abs() < 1e-9, "floor γ {}", last_row[2]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_pressure_solve_that_fails_stops_the_run_and_keeps_the_output() {
+    let dir = scene_dir("stall");
+    // Two CG iterations cannot reach 1e-14 on a collapsing column.
+    let text = two_phase_tank("numerics: (pressure: (tolerance: 1e-14, max_iterations: 2)),")
+        .replace(
+            "Below(height: 0.03125)",
+            "Box(min: (0.0, 0.0, 0.0), max: (0.03, 0.01, 0.06))",
+        );
+    let mut sim = FlowSimulation::new(load(&dir, &text), "scene.ron").unwrap();
+    let err = sim.run(|_| {}).expect_err("stops");
+    let msg = err.to_string();
+    assert!(
+        matches!(err, RunError::Flow { .. }) && msg.contains("did not converge"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("the last good output is at t = 0.000000 s"),
+        "{msg}"
+    );
+    let (_, history) = read_csv(dir.join("out/pressure-residuals.csv")).unwrap();
+    assert!(history.len() >= 2, "{history:?}");
+    // The t = 0 output is intact and readable.
+    let pvd = std::fs::read_to_string(dir.join("out/fields.pvd")).unwrap();
+    assert_eq!(pvd.matches("<DataSet").count(), 1, "{pvd}");
+    assert!(dir.join("out/fields_000000.vti").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn region_fractions_are_exact_on_cell_faces_and_close_for_a_sphere() {
+    use sluice::io::scene::LiquidRegion;
+    let g = sluice::mesh::Grid::from_extent([0.0; 3], [1.0, 1.0, 1.0], [20, 20, 20]).unwrap();
+    let cube = [LiquidRegion::Box {
+        min: [0.2, 0.1, 0.0],
+        max: [0.5, 0.6, 0.35],
+    }];
+    let gamma = sluice::initial_liquid_fraction(&g, &cube);
+    let vol = gamma.interior_sum() * g.cell_volume();
+    assert!((vol - 0.3 * 0.5 * 0.35).abs() < 1e-12, "{vol}");
+    let drop = [LiquidRegion::Sphere {
+        centre: [0.5, 0.5, 0.5],
+        radius: 0.3,
+    }];
+    let gamma = sluice::initial_liquid_fraction(&g, &drop);
+    let vol = gamma.interior_sum() * g.cell_volume();
+    let exact = 4.0 / 3.0 * std::f64::consts::PI * 0.3f64.powi(3);
+    // Sampling 8³ points a cell: the error of each cut cell is a fraction of a sample
+    // slab; over the ~450 cut cells it averages out to well under 1 %.
+    assert!(((vol - exact) / exact).abs() < 5e-3, "{vol} vs {exact}");
 }
 
 #[test]

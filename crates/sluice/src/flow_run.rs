@@ -1,0 +1,444 @@
+//! The time loop of a gas–liquid scene without particles: the two-phase flow of
+//! `sluice-vof` (interface transport, equations (1)–(2) of Li & Li 2017, then momentum
+//! and pressure) stepped at the adaptive step of its limits, with cell fields written as
+//! a ParaView series, a diagnostics CSV and probe values at each output interval.
+//!
+//! A step that fails — a pressure solve that does not converge, a non-finite value —
+//! stops the run with the time, the step and the solver's message (field and cell, or
+//! the residual); the residual history of a failed solve is written to
+//! `pressure-residuals.csv` beside the output. Files already written stay intact.
+
+use crate::{FluidModel, Plan, RunError};
+use sluice_io::Scene;
+use sluice_io::output::{CsvSeries, FieldData, OutputError, VtkSeries};
+use sluice_io::scene::{FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
+use sluice_mesh::{Axis, CellField, Grid, Vec3};
+use sluice_vof::{
+    AlgebraicParams, FlowError, FlowParams, Fluid, Forcing, Mixture, PreconditionerKind,
+    SolveError, SolveParams, TimeStepControl, TwoPhaseModel,
+};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Columns of the fluid diagnostics CSV, with units.
+pub const FLOW_DIAGNOSTICS: [(&str, &str); 8] = [
+    ("t", "s"),
+    ("steps", "1"),
+    ("dt", "s"),
+    ("liquid_volume", "m3"),
+    ("max_speed", "m/s"),
+    ("pressure_iterations", "1"),
+    ("pressure_residual", "1"),
+    ("gamma_overshoot", "1"),
+];
+
+/// Sub-samples per active axis of a cell when the initial liquid fraction is set from
+/// the scene's regions: cells wholly inside or outside a region get exactly 1 or 0, a
+/// cell cut by a region boundary gets the fraction of its 8 × 8 (× 8) sample points
+/// inside (error ≤ 1/8 of the cell; exact for region faces on cell faces).
+pub const REGION_SAMPLES: usize = 8;
+
+/// One line of progress of a fluid run, reported at each output time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlowProgress {
+    /// Simulated time (s).
+    pub time: f64,
+    /// End time (s).
+    pub end_time: f64,
+    /// Steps so far.
+    pub steps: u64,
+    /// The last step (s).
+    pub dt: f64,
+    /// Largest fluid speed (m/s).
+    pub max_speed: f64,
+    /// Relative change of the liquid volume since the start.
+    pub volume_drift: f64,
+    /// Wall-clock time so far (s).
+    pub wall_s: f64,
+}
+
+/// A run of a scene with a gas and a liquid and no particles.
+pub struct FlowSimulation {
+    scene: Scene,
+    plan: Plan,
+    grid: Grid,
+    model: TwoPhaseModel,
+    control: TimeStepControl,
+    output_dir: PathBuf,
+    fields_out: VtkSeries,
+    diagnostics: CsvSeries,
+    probes: Option<(CsvSeries, Vec<[usize; 3]>)>,
+    volume0: f64,
+    last_output: f64,
+    last_dt: f64,
+    notices: Vec<String>,
+}
+
+/// The initial liquid fraction of every cell from the scene's liquid regions (their
+/// union), by [`REGION_SAMPLES`] sub-samples per active axis.
+pub fn initial_liquid_fraction(grid: &Grid, regions: &[LiquidRegion]) -> CellField {
+    let h = grid.spacing();
+    let n = Axis::ALL.map(|a| if grid.is_active(a) { REGION_SAMPLES } else { 1 });
+    let total = (n[0] * n[1] * n[2]) as f64;
+    let inside = |p: [f64; 3]| regions.iter().any(|r| r.contains(p));
+    CellField::from_fn(grid, |c| {
+        let lo = [c.x - 0.5 * h[0], c.y - 0.5 * h[1], c.z - 0.5 * h[2]];
+        let mut count = 0usize;
+        for k in 0..n[2] {
+            for j in 0..n[1] {
+                for i in 0..n[0] {
+                    let s = [i, j, k];
+                    let p = [0, 1, 2].map(|a| lo[a] + (s[a] as f64 + 0.5) * h[a] / n[a] as f64);
+                    count += usize::from(inside(p));
+                }
+            }
+        }
+        count as f64 / total
+    })
+}
+
+fn fluid(f: &sluice_io::scene::Fluid) -> Fluid {
+    Fluid {
+        density: f.density,
+        viscosity: f.viscosity,
+    }
+}
+
+impl FlowSimulation {
+    /// Builds the run of `scene` (from the file `origin`, for messages): a scene with a
+    /// gas, a liquid and no particles. Output goes to the scene's output directory; an
+    /// earlier run's series there is replaced.
+    pub fn new(scene: Scene, origin: &str) -> Result<FlowSimulation, RunError> {
+        let plan = Plan::new(&scene, origin)?;
+        if plan.dem.is_some() {
+            return Err(RunError::Unsupported(format!(
+                "{origin} couples particles to a fluid; the coupled run is not available in this release (`sluice check` prints the plan)"
+            )));
+        }
+        let (Some(liquid), Some(gas)) = (&scene.fluids.liquid, &scene.fluids.gas) else {
+            return Err(RunError::Unsupported(format!(
+                "{origin}: a single-phase fluid run is not available in this release; give both `fluids.liquid` and `fluids.gas`"
+            )));
+        };
+        let mut notices = Vec::new();
+        if let FluidModel::TwoPhase {
+            surface_tension: Some(st),
+            ..
+        } = &plan.fluid
+        {
+            notices.push(format!(
+                "surface tension ({st}) is not modelled in this release: the run ignores it (fine where the Weber and Bond numbers are large, as in a dam break)"
+            ));
+        }
+        let numerics = &scene.numerics;
+        let preconditioner = match numerics.pressure.preconditioner {
+            Preconditioner::Jacobi => PreconditionerKind::Jacobi,
+            Preconditioner::Multigrid => PreconditionerKind::Multigrid,
+            Preconditioner::IncompleteCholesky => {
+                return Err(RunError::Unsupported(format!(
+                    "{origin}: numerics.pressure.preconditioner: IncompleteCholesky is not available; expected Jacobi or Multigrid"
+                )));
+            }
+        };
+        let params = FlowParams {
+            gravity: numerics.gravity,
+            cfl: numerics.cfl,
+            pressure: SolveParams {
+                rel_tolerance: numerics.pressure.tolerance,
+                max_iters: numerics.pressure.max_iterations,
+                preconditioner,
+                ..SolveParams::default()
+            },
+            ..FlowParams::default()
+        };
+        let grid = scene.grid()?;
+        let boundaries = scene.boundaries(&grid)?;
+        let mixture = Mixture {
+            liquid: fluid(liquid),
+            gas: fluid(gas),
+        };
+        let gamma = initial_liquid_fraction(&grid, &scene.liquid_regions);
+        let setup = |e: FlowError| RunError::Flow {
+            time: 0.0,
+            step: 0,
+            last_output: f64::NAN,
+            source: e,
+        };
+        let model = match &numerics.interface {
+            InterfaceScheme::Algebraic { c_gamma } => TwoPhaseModel::algebraic(
+                &grid,
+                boundaries,
+                mixture,
+                params,
+                AlgebraicParams {
+                    c_gamma: *c_gamma,
+                    ..AlgebraicParams::default()
+                },
+                &gamma,
+            )
+            .map_err(setup)?,
+            InterfaceScheme::Geometric => {
+                return Err(RunError::Unsupported(format!(
+                    "{origin}: numerics.interface: Geometric is not available in this release; expected Algebraic(c_gamma: …)"
+                )));
+            }
+        };
+        let output_dir = scene.resolve_path(&scene.output.directory);
+        std::fs::create_dir_all(&output_dir).map_err(|e| OutputError::Io {
+            path: output_dir.clone(),
+            source: e,
+        })?;
+        let fields_out = VtkSeries::new(
+            &output_dir,
+            "fields",
+            scene.output.compress,
+            f64::NEG_INFINITY,
+        )?;
+        let fresh_csv = |name: &str, columns: &[(&str, &str)]| -> Result<CsvSeries, RunError> {
+            let path = output_dir.join(name);
+            if path.exists() {
+                std::fs::remove_file(&path).map_err(|e| OutputError::Io {
+                    path: path.clone(),
+                    source: e,
+                })?;
+            }
+            Ok(CsvSeries::open(&path, columns)?)
+        };
+        let diagnostics = fresh_csv("diagnostics.csv", &FLOW_DIAGNOSTICS)?;
+        let probes = if scene.output.probes.is_empty() {
+            None
+        } else {
+            let mut cells = Vec::new();
+            let mut names = vec![("t".to_string(), "s")];
+            for (k, p) in scene.output.probes.iter().enumerate() {
+                let point = Vec3::new(p.point[0], p.point[1], p.point[2]);
+                let cell = grid.locate(point).ok_or_else(|| {
+                    RunError::Unsupported(format!(
+                        "{origin}: output.probes[{k}] ({}): point {:?} m is outside the domain",
+                        p.name, p.point
+                    ))
+                })?;
+                cells.push(cell);
+                names.push((format!("{}_pressure", p.name), "Pa"));
+                names.push((format!("{}_liquid_fraction", p.name), "1"));
+            }
+            let cols: Vec<(&str, &str)> = names.iter().map(|(n, u)| (n.as_str(), *u)).collect();
+            Some((fresh_csv("probes.csv", &cols)?, cells))
+        };
+        let volume0 = model.liquid_volume();
+        Ok(FlowSimulation {
+            control: TimeStepControl::new(numerics.max_dt, 1.2),
+            last_dt: numerics.initial_dt,
+            scene,
+            plan,
+            grid,
+            model,
+            output_dir,
+            fields_out,
+            diagnostics,
+            probes,
+            volume0,
+            last_output: f64::NAN,
+            notices,
+        })
+    }
+
+    /// What the run models.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// Things the run leaves out of the scene, to print before it starts.
+    pub fn notices(&self) -> &[String] {
+        &self.notices
+    }
+
+    /// The two-phase model.
+    pub fn model(&self) -> &TwoPhaseModel {
+        &self.model
+    }
+
+    /// Where output goes.
+    pub fn output_dir(&self) -> &std::path::Path {
+        &self.output_dir
+    }
+
+    /// Runs to the scene's end time, writing output at each interval (and at t = 0 and
+    /// the end), calling `progress` after each output.
+    pub fn run(&mut self, mut progress: impl FnMut(&FlowProgress)) -> Result<(), RunError> {
+        let start = Instant::now();
+        let end = self.scene.end_time;
+        let interval = self.scene.output.interval;
+        self.write_output(None)?;
+        let mut last = None;
+        let mut k = 1u64;
+        // The first step is the scene's initial step; later ones follow the limits.
+        self.control = TimeStepControl::new(self.scene.numerics.max_dt.min(self.last_dt), 1.2);
+        let mut first = true;
+        loop {
+            let target = (k as f64 * interval).min(end);
+            while self.model.time() < target * (1.0 - 1e-12) {
+                let mut dt = self.control.next(&self.model.max_dt().all());
+                if first {
+                    self.control.max_dt = self.scene.numerics.max_dt;
+                    first = false;
+                }
+                dt = dt.min(target - self.model.time());
+                let info = self
+                    .model
+                    .step(dt, &Forcing::default())
+                    .map_err(|e| self.failed(e))?;
+                self.last_dt = dt;
+                last = Some(info);
+            }
+            let max_speed = self.write_output(last)?;
+            progress(&FlowProgress {
+                time: self.model.time(),
+                end_time: end,
+                steps: self.model.flow().steps(),
+                dt: self.last_dt,
+                max_speed,
+                volume_drift: (self.model.liquid_volume() - self.volume0) / self.volume0,
+                wall_s: start.elapsed().as_secs_f64(),
+            });
+            if target >= end {
+                return Ok(());
+            }
+            k += 1;
+        }
+    }
+
+    /// The error of a failed step, with the residual history written beside the output.
+    fn failed(&self, source: FlowError) -> RunError {
+        if let FlowError::Pressure {
+            source: SolveError::NoConvergence { history, .. },
+            ..
+        } = &source
+        {
+            let path = self.output_dir.join("pressure-residuals.csv");
+            let _ = std::fs::remove_file(&path);
+            if let Ok(mut csv) =
+                CsvSeries::open(&path, &[("iteration", "1"), ("relative_residual", "1")])
+            {
+                for (i, r) in history.iter().enumerate() {
+                    let _ = csv.append(&[i as f64, *r]);
+                }
+            }
+        }
+        RunError::Flow {
+            time: self.model.time(),
+            step: self.model.flow().steps(),
+            last_output: self.last_output,
+            source,
+        }
+    }
+
+    /// Writes the cell fields, a diagnostics row and the probes; returns the largest
+    /// speed (m/s).
+    fn write_output(
+        &mut self,
+        info: Option<sluice_vof::TwoPhaseStepInfo>,
+    ) -> Result<f64, RunError> {
+        let t = self.model.time();
+        let g = &self.grid;
+        let [nx, ny, nz] = g.cells();
+        let flow = self.model.flow();
+        let (gamma, p, u) = (
+            self.model.liquid_fraction(),
+            flow.pressure(),
+            flow.velocity(),
+        );
+        let mut cells = Vec::with_capacity(g.cell_count());
+        for k in 0..nz as isize {
+            for j in 0..ny as isize {
+                for i in 0..nx as isize {
+                    cells.push([i, j, k]);
+                }
+            }
+        }
+        let scalar = |f: &CellField| {
+            cells
+                .iter()
+                .map(|c| f.get(c[0], c[1], c[2]))
+                .collect::<Vec<f64>>()
+        };
+        let velocity: Vec<[f64; 3]> = cells
+            .iter()
+            .map(|&c| {
+                [
+                    face_mean(g, &u.x, Axis::X, c),
+                    face_mean(g, &u.y, Axis::Y, c),
+                    face_mean(g, &u.z, Axis::Z, c),
+                ]
+            })
+            .collect();
+        let max_speed = velocity
+            .iter()
+            .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+            .fold(0.0, f64::max);
+        let wanted = &self.scene.output.fields;
+        let mut data: Vec<(&str, Vec<f64>)> = Vec::new();
+        for (name, field, key) in [
+            ("liquid_fraction", gamma, FieldName::LiquidFraction),
+            ("pressure", p, FieldName::Pressure),
+            ("density", flow.density(), FieldName::Density),
+            ("viscosity", flow.viscosity(), FieldName::Viscosity),
+        ] {
+            if wanted.contains(&key) {
+                data.push((name, scalar(field)));
+            }
+        }
+        let mut fields: Vec<(&str, FieldData<'_>)> = data
+            .iter()
+            .map(|(n, v)| (*n, FieldData::Scalar(v)))
+            .collect();
+        if wanted.contains(&FieldName::Velocity) {
+            fields.push(("velocity", FieldData::Vector(&velocity)));
+        }
+        self.fields_out.write_fields(t, g, &fields)?;
+        let (iterations, residual, overshoot) = info.map_or((0.0, 0.0, 0.0), |i| {
+            (
+                i.flow.pressure.iterations as f64,
+                i.flow.pressure.residual,
+                (-i.interface.min).max(i.interface.max - 1.0).max(0.0),
+            )
+        });
+        self.diagnostics.append(&[
+            t,
+            self.model.flow().steps() as f64,
+            self.last_dt,
+            self.model.liquid_volume(),
+            max_speed,
+            iterations,
+            residual,
+            overshoot,
+        ])?;
+        if let Some((csv, cells)) = &mut self.probes {
+            let mut row = vec![t];
+            for c in cells.iter() {
+                let c = c.map(|v| v as isize);
+                row.push(p.get(c[0], c[1], c[2]));
+                row.push(gamma.get(c[0], c[1], c[2]));
+            }
+            csv.append(&row)?;
+        }
+        self.last_output = t;
+        Ok(max_speed)
+    }
+}
+
+/// The mean of the two `a`-faces of cell `c` (0 on a flat axis): the cell-centred
+/// velocity component.
+fn face_mean<L: sluice_mesh::Location>(
+    g: &Grid,
+    f: &sluice_mesh::Field<L>,
+    a: Axis,
+    c: [isize; 3],
+) -> f64 {
+    if !g.is_active(a) {
+        return 0.0;
+    }
+    let mut hi = c;
+    hi[a.index()] += 1;
+    0.5 * (f.get(c[0], c[1], c[2]) + f.get(hi[0], hi[1], hi[2]))
+}
