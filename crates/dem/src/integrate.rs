@@ -5,47 +5,12 @@
 //! conservative forces; velocity-dependent contact forces see the half-step velocity.
 
 use crate::Vec3;
+use crate::neighbour::displacement2;
 use crate::particles::Particles;
 use rayon::prelude::*;
 
 /// Particles per task in the parallel loops.
 pub(crate) const MIN_LEN: usize = 1024;
-
-/// v ← v + h a, ω ← ω + h α.
-pub(crate) fn kick(p: &mut Particles, gravity: Vec3, h: f64) {
-    let (f, fe, m, t, te, inertia) = (
-        &p.force,
-        &p.ext_force,
-        &p.mass,
-        &p.torque,
-        &p.ext_torque,
-        &p.inertia,
-    );
-    p.velocity
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(MIN_LEN)
-        .for_each(|(i, v)| {
-            *v += ((f[i] + fe[i]) / m[i] + gravity) * h;
-        });
-    p.omega
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(MIN_LEN)
-        .for_each(|(i, w)| {
-            *w += (t[i] + te[i]) * (h / inertia[i]);
-        });
-}
-
-/// x ← x + h v.
-pub(crate) fn drift(p: &mut Particles, h: f64) {
-    let v = &p.velocity;
-    p.position
-        .par_iter_mut()
-        .zip(v.par_iter())
-        .with_min_len(MIN_LEN)
-        .for_each(|(x, v)| *x += v * h);
-}
 
 /// Index of the first particle with a non-finite position, velocity or angular velocity.
 pub(crate) fn first_non_finite(p: &Particles) -> Option<(usize, &'static str)> {
@@ -62,4 +27,68 @@ pub(crate) fn first_non_finite(p: &Particles) -> Option<(usize, &'static str)> {
         "angular velocity"
     };
     Some((i, field))
+}
+
+/// The first half kick and the drift in one pass, which also zeroes the contact force and
+/// torque for the coming force pass: v ← v + (h/2) a, ω ← ω + (h/2) α, x ← x + h v.
+/// Returns the largest squared displacement from `reference` (0 when its length differs)
+/// and whether any position, velocity or angular velocity is non-finite. The arithmetic
+/// is the kick's then the drift's, in that order.
+pub(crate) fn kick_drift(
+    p: &mut Particles,
+    reference: &[[f32; 3]],
+    gravity: Vec3,
+    h: f64,
+) -> (f64, bool) {
+    let hh = 0.5 * h;
+    let (fe, m, te, inertia) = (&p.ext_force, &p.mass, &p.ext_torque, &p.inertia);
+    let use_ref = reference.len() == p.position.len();
+    let bad = |v: &Vec3| !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite());
+    p.velocity
+        .par_iter_mut()
+        .zip(p.omega.par_iter_mut())
+        .zip(p.position.par_iter_mut())
+        .zip(p.force.par_iter_mut().zip(p.torque.par_iter_mut()))
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .map(|(i, (((v, w), x), (f, t)))| {
+            *v += ((*f + fe[i]) / m[i] + gravity) * hh;
+            *w += (*t + te[i]) * (hh / inertia[i]);
+            *x += *v * h;
+            *f = Vec3::zeros();
+            *t = Vec3::zeros();
+            let d2 = if use_ref {
+                displacement2(x, &reference[i])
+            } else {
+                0.0
+            };
+            (d2, bad(x) || bad(v) || bad(w))
+        })
+        .reduce(|| (0.0, false), |a, b| (a.0.max(b.0), a.1 || b.1))
+}
+
+/// The second half kick, v ← v + (h/2) a, ω ← ω + (h/2) α; returns whether any position,
+/// velocity or angular velocity is non-finite.
+pub(crate) fn kick_check(p: &mut Particles, gravity: Vec3, hh: f64) -> bool {
+    let (f, fe, m, t, te, inertia, x) = (
+        &p.force,
+        &p.ext_force,
+        &p.mass,
+        &p.torque,
+        &p.ext_torque,
+        &p.inertia,
+        &p.position,
+    );
+    let bad = |v: &Vec3| !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite());
+    p.velocity
+        .par_iter_mut()
+        .zip(p.omega.par_iter_mut())
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .map(|(i, (v, w))| {
+            *v += ((f[i] + fe[i]) / m[i] + gravity) * hh;
+            *w += (t[i] + te[i]) * (hh / inertia[i]);
+            bad(&x[i]) || bad(v) || bad(w)
+        })
+        .reduce(|| false, |a, b| a || b)
 }

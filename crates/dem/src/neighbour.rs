@@ -4,11 +4,12 @@
 //! lower id, in compressed rows by owner index. The cell size is at least
 //! 2 R_max + s (m), so the 27 cells around a particle hold all its partners for any size
 //! ratio. The list stays valid while no particle has moved more than s/2 since the build.
-//! The tangential spring history lives in an array aligned with the entries and is carried
-//! across rebuilds (and across re-sorts of the particle storage) by matching ids, so it
-//! never depends on storage order. A transposed index (entries where a particle is the
-//! partner, in entry order) lets forces be gathered per particle in a fixed order, which
-//! makes the result independent of the thread count.
+//! The tangential spring of each pair *in contact* is stored by chunk of `ROWS` owner rows
+//! (a bit per listed pair says which entries hold one, the springs follow in entry order),
+//! so a listed pair that does not touch costs no spring. Springs are carried across
+//! rebuilds (and across re-sorts of the particle storage) by matching ids, so they never
+//! depend on storage order. The cell grid exists only during a build; the reference
+//! positions of the skin test are kept in f32 with a bound on their rounding.
 
 use crate::Vec3;
 use rayon::prelude::*;
@@ -106,9 +107,28 @@ impl CellGrid {
             }
         }
     }
+}
 
+/// Owner rows per chunk of the force pass and of the spring storage (fixed, so that the
+/// result does not depend on the thread count).
+pub(crate) const ROWS: usize = 1024;
+
+/// The tangential springs of the pairs of one chunk of `ROWS` owner rows that are in
+/// contact: bit k of `in_contact` is set when entry k of the chunk (counted from the
+/// chunk's first entry) holds a spring, and `springs` holds those springs in entry order.
+/// A pair that is listed but not touching has no spring (it would be zero), so the
+/// storage is 24 B per *contact*, not per listed pair. The force pass reads the old
+/// springs from the front and pushes the new ones at the back, so the queue never holds
+/// much more than the chunk's contacts and needs no second buffer.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ChunkSprings {
+    pub(crate) in_contact: Vec<u64>,
+    pub(crate) springs: std::collections::VecDeque<Vec3>,
+}
+
+impl ChunkSprings {
     fn memory_bytes(&self) -> usize {
-        (self.start.capacity() + self.items.capacity()) * 4
+        self.in_contact.capacity() * 8 + self.springs.capacity() * std::mem::size_of::<Vec3>()
     }
 }
 
@@ -118,12 +138,13 @@ pub struct NeighbourList {
     skin: f64,
     pub(crate) offsets: Vec<u32>,
     pub(crate) partner: Vec<u32>,
-    pub(crate) history: Vec<Vec3>,
-    pub(crate) t_offsets: Vec<u32>,
-    pub(crate) t_entries: Vec<u32>,
-    ref_pos: Vec<Vec3>,
-    built_ids: Vec<u64>,
-    pub(crate) grid: CellGrid,
+    /// Springs by chunk of `ROWS` owner rows.
+    pub(crate) springs: Vec<ChunkSprings>,
+    /// Positions at the build, in f32 (12 B instead of 24 B a particle); the rounding is
+    /// bounded by `ref_margin` and added to the displacement, so the rebuild test stays
+    /// conservative.
+    ref_pos: Vec<[f32; 3]>,
+    ref_margin: f64,
     builds: u64,
 }
 
@@ -168,13 +189,36 @@ impl NeighbourList {
         })
     }
 
-    /// The tangential spring of each listed pair, aligned with [`NeighbourList::pairs`] (m).
-    pub fn histories(&self) -> &[Vec3] {
-        &self.history
+    /// Number of pairs holding a tangential spring (those in contact at the last force
+    /// evaluation).
+    pub fn spring_count(&self) -> usize {
+        self.springs.iter().map(|c| c.springs.len()).sum()
     }
 
-    /// Largest displacement since the last build (m); infinite before the first build or
-    /// after the particle count changed.
+    /// The tangential spring of each listed pair, aligned with [`NeighbourList::pairs`]
+    /// (m): zero for a pair not in contact.
+    pub fn histories(&self) -> Vec<Vec3> {
+        let mut out = vec![Vec3::zeros(); self.partner.len()];
+        for (c, cs) in self.springs.iter().enumerate() {
+            let base = self.offsets[c * ROWS] as usize;
+            let mut next = cs.springs.iter();
+            for (w, &word) in cs.in_contact.iter().enumerate() {
+                let mut bits = word;
+                while bits != 0 {
+                    let k = w * 64 + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    if let Some(h) = next.next() {
+                        out[base + k] = *h;
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Largest displacement since the last build (m), rounding margin of the f32
+    /// reference included; infinite before the first build or after the particle count
+    /// changed.
     pub fn max_displacement(&self, pos: &[Vec3]) -> f64 {
         if self.ref_pos.len() != pos.len() || self.builds == 0 {
             return f64::INFINITY;
@@ -182,18 +226,28 @@ impl NeighbourList {
         pos.par_iter()
             .zip(&self.ref_pos)
             .with_min_len(4096)
-            .map(|(p, r)| (p - r).norm_squared())
+            .map(|(p, r)| displacement2(p, r))
             .reduce(|| 0.0, f64::max)
             .sqrt()
+            + self.ref_margin
     }
 
-    /// Rebuilds the list for the particles, carrying the history of surviving pairs.
-    pub fn build(&mut self, pos: &[Vec3], radius: &[f64], ids: &[u64]) {
+    /// Reference positions and their rounding margin (m), for a fused displacement test.
+    pub(crate) fn reference(&self) -> (&[[f32; 3]], f64) {
+        (&self.ref_pos, self.ref_margin)
+    }
+
+    /// Rebuilds the list for the particles, carrying the springs of surviving pairs.
+    /// `old_ids` are the ids of the storage slots as they were at the last build (equal
+    /// to `ids` unless the storage was re-sorted or a particle removed since).
+    pub fn build(&mut self, pos: &[Vec3], radius: &[f64], ids: &[u64], old_ids: &[u64]) {
         let n = pos.len();
         let r_max = radius.iter().cloned().fold(0.0, f64::max);
         let skin = self.skin;
-        self.grid.build(pos, 2.0 * r_max + skin);
-        let grid = &self.grid;
+        // The grid lives only during the build (it is rebuilt every time anyway).
+        let mut grid = CellGrid::default();
+        grid.build(pos, 2.0 * r_max + skin);
+        let grid = &grid;
         let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
@@ -217,22 +271,44 @@ impl NeighbourList {
                 (counts, partners)
             })
             .collect();
-        // Old state, for the history transfer by id.
+        // Old state, for the spring transfer by id: the spring of every old entry, or
+        // none (a flat, transient copy).
         let old_offsets = std::mem::take(&mut self.offsets);
         let old_partner = std::mem::take(&mut self.partner);
-        let old_history = std::mem::take(&mut self.history);
-        let old_ids = std::mem::take(&mut self.built_ids);
-        let mut old_index: Vec<(u64, u32)> = old_ids
-            .iter()
-            .enumerate()
-            .map(|(k, &id)| (id, k as u32))
-            .collect();
-        old_index.sort_unstable();
+        let old_springs = std::mem::take(&mut self.springs);
+        let mut old_slot = vec![u32::MAX; old_partner.len()];
+        let mut old_flat: Vec<Vec3> =
+            Vec::with_capacity(old_springs.iter().map(|c| c.springs.len()).sum());
+        for (c, cs) in old_springs.into_iter().enumerate() {
+            let base = old_offsets[c * ROWS] as usize;
+            let mut next = cs.springs.into_iter();
+            for (w, &word) in cs.in_contact.iter().enumerate() {
+                let mut bits = word;
+                while bits != 0 {
+                    let k = w * 64 + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    if let Some(h) = next.next() {
+                        old_slot[base + k] = old_flat.len() as u32;
+                        old_flat.push(h);
+                    }
+                }
+            }
+        }
+        let same_storage = old_ids == ids;
+        let mut old_index: Vec<(u64, u32)> = Vec::new();
+        if !same_storage {
+            old_index = old_ids
+                .iter()
+                .enumerate()
+                .map(|(k, &id)| (id, k as u32))
+                .collect();
+            old_index.sort_unstable();
+        }
 
-        self.offsets.reserve(n + 1);
+        self.offsets.reserve_exact(n + 1);
         self.offsets.push(0);
         let total: usize = chunks.iter().map(|c| c.1.len()).sum();
-        self.partner.reserve(total);
+        self.partner.reserve_exact(total);
         for (counts, partners) in &chunks {
             for &c in counts {
                 let last = *self.offsets.last().unwrap_or(&0);
@@ -240,60 +316,87 @@ impl NeighbourList {
             }
             self.partner.extend_from_slice(partners);
         }
-        self.history.clear();
-        self.history.resize(total, Vec3::zeros());
-        if !old_partner.is_empty() {
-            for i in 0..n {
-                let Ok(k) = old_index.binary_search_by_key(&ids[i], |e| e.0) else {
-                    continue;
-                };
-                let oi = old_index[k].1 as usize;
-                let old = old_offsets[oi] as usize..old_offsets[oi + 1] as usize;
-                for e in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-                    let pid = ids[self.partner[e] as usize];
-                    for oe in old.clone() {
-                        if old_ids[old_partner[oe] as usize] == pid {
-                            self.history[e] = old_history[oe];
-                            break;
+        drop(chunks);
+        let n_chunks = n.div_ceil(ROWS);
+        self.springs = Vec::with_capacity(n_chunks);
+        for c in 0..n_chunks {
+            let (a, b) = (c * ROWS, ((c + 1) * ROWS).min(n));
+            let base = self.offsets[a] as usize;
+            let len = self.offsets[b] as usize - base;
+            let mut cs = ChunkSprings {
+                in_contact: vec![0; len.div_ceil(64)],
+                springs: Default::default(),
+            };
+            if !old_flat.is_empty() {
+                for i in a..b {
+                    let oi = if same_storage {
+                        i
+                    } else {
+                        match old_index.binary_search_by_key(&ids[i], |e| e.0) {
+                            Ok(k) => old_index[k].1 as usize,
+                            Err(_) => continue,
+                        }
+                    };
+                    if oi + 1 >= old_offsets.len() {
+                        continue;
+                    }
+                    let old = old_offsets[oi] as usize..old_offsets[oi + 1] as usize;
+                    for e in self.offsets[i] as usize..self.offsets[i + 1] as usize {
+                        let pid = ids[self.partner[e] as usize];
+                        for oe in old.clone() {
+                            if old_ids[old_partner[oe] as usize] == pid {
+                                let s = old_slot[oe];
+                                if s != u32::MAX {
+                                    let k = e - base;
+                                    cs.in_contact[k / 64] |= 1 << (k % 64);
+                                    cs.springs.push_back(old_flat[s as usize]);
+                                }
+                                break;
+                            }
                         }
                     }
                 }
             }
-        }
-        // Transposed index: entries where each particle is the partner, in entry order.
-        self.t_offsets.clear();
-        self.t_offsets.resize(n + 1, 0);
-        for &j in &self.partner {
-            self.t_offsets[j as usize + 1] += 1;
-        }
-        for k in 0..n {
-            self.t_offsets[k + 1] += self.t_offsets[k];
-        }
-        self.t_entries.clear();
-        self.t_entries.resize(total, 0);
-        let mut fill: Vec<u32> = self.t_offsets[..n].to_vec();
-        for (e, &j) in self.partner.iter().enumerate() {
-            self.t_entries[fill[j as usize] as usize] = e as u32;
-            fill[j as usize] += 1;
+            // Room for a few new contacts without growing in the time loop.
+            let room = cs.springs.len() / 8 + 16;
+            cs.springs.reserve_exact(room);
+            self.springs.push(cs);
         }
         self.ref_pos.clear();
-        self.ref_pos.extend_from_slice(pos);
-        self.built_ids.clear();
-        self.built_ids.extend_from_slice(ids);
+        self.ref_pos.reserve_exact(n);
+        let mut max_abs: f64 = 0.0;
+        for x in pos {
+            self.ref_pos.push([x.x as f32, x.y as f32, x.z as f32]);
+            max_abs = max_abs.max(x.x.abs()).max(x.y.abs()).max(x.z.abs());
+        }
+        // Each f32 coordinate is within |x| 2^-24 of the f64 one; √3 |x|max 2^-23 bounds
+        // the length of the rounding with a factor 2 to spare.
+        self.ref_margin = 3f64.sqrt() * max_abs * f64::from(f32::EPSILON);
         self.builds += 1;
     }
 
-    /// Heap bytes held (entries, history, transpose, reference positions, grid).
+    /// Heap bytes held (entries, springs, reference positions).
     pub fn memory_bytes(&self) -> usize {
-        (self.offsets.capacity()
-            + self.partner.capacity()
-            + self.t_offsets.capacity()
-            + self.t_entries.capacity())
-            * 4
-            + (self.history.capacity() + self.ref_pos.capacity()) * std::mem::size_of::<Vec3>()
-            + self.built_ids.capacity() * 8
-            + self.grid.memory_bytes()
+        (self.offsets.capacity() + self.partner.capacity()) * 4
+            + self
+                .springs
+                .iter()
+                .map(ChunkSprings::memory_bytes)
+                .sum::<usize>()
+            + self.springs.capacity() * std::mem::size_of::<ChunkSprings>()
+            + self.ref_pos.capacity() * 12
     }
+}
+
+/// |x − r|² with the f32 reference r widened to f64.
+#[inline]
+pub(crate) fn displacement2(x: &Vec3, r: &[f32; 3]) -> f64 {
+    let d = Vec3::new(
+        x.x - f64::from(r[0]),
+        x.y - f64::from(r[1]),
+        x.z - f64::from(r[2]),
+    );
+    d.norm_squared()
 }
 
 impl NeighbourList {

@@ -241,81 +241,88 @@ impl Wall {
     }
 }
 
-/// Per wall, the particles near it (broad phase, rebuilt with the neighbour list) and the
-/// tangential spring of each.
+/// The walls near each particle (broad phase, rebuilt with the neighbour list) in
+/// compressed rows by particle index, wall indices ascending, each with its tangential
+/// spring. One row per particle lets the wall forces be added in the particle loop, in
+/// wall order, without a per-wall buffer.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct WallLists {
-    pub(crate) particle: Vec<Vec<u32>>,
-    pub(crate) history: Vec<Vec<Vec3>>,
-    ids: Vec<Vec<u64>>,
+    pub(crate) offsets: Vec<u32>,
+    pub(crate) wall: Vec<u32>,
+    pub(crate) history: Vec<Vec3>,
 }
 
 impl WallLists {
-    /// Rebuilds: particle i is a candidate of a wall if its gap is below R_i + skin.
+    /// Rebuilds: wall w is listed for particle i if the gap is below R_i + skin. Springs
+    /// are carried over by particle id (`old_ids`: the ids of the storage slots at the
+    /// last build) and wall index.
     pub(crate) fn build(
         &mut self,
         walls: &[Wall],
         pos: &[Vec3],
         radius: &[f64],
         ids: &[u64],
+        old_ids: &[u64],
         skin: f64,
     ) {
-        self.particle.resize(walls.len(), Vec::new());
-        self.history.resize(walls.len(), Vec::new());
-        self.ids.resize(walls.len(), Vec::new());
-        for (w, wall) in walls.iter().enumerate() {
-            let old: Vec<(u64, Vec3)> = self.ids[w]
+        let old = std::mem::take(self);
+        let same_storage = old_ids == ids;
+        let mut old_index: Vec<(u64, u32)> = Vec::new();
+        if !same_storage {
+            old_index = old_ids
                 .iter()
-                .cloned()
-                .zip(self.history[w].iter().cloned())
+                .enumerate()
+                .map(|(k, &id)| (id, k as u32))
                 .collect();
-            let (plist, hist, idl) = (
-                &mut self.particle[w],
-                &mut self.history[w],
-                &mut self.ids[w],
-            );
-            plist.clear();
-            hist.clear();
-            idl.clear();
-            for i in 0..pos.len() {
+            old_index.sort_unstable();
+        }
+        let old_rows = old.offsets.len().saturating_sub(1);
+        self.offsets.reserve_exact(pos.len() + 1);
+        self.offsets.push(0);
+        for i in 0..pos.len() {
+            let oi = if same_storage {
+                Some(i)
+            } else {
+                old_index
+                    .binary_search_by_key(&ids[i], |e| e.0)
+                    .ok()
+                    .map(|k| old_index[k].1 as usize)
+            }
+            .filter(|&oi| oi < old_rows);
+            let old_row = oi.map_or(0..0, |oi| {
+                old.offsets[oi] as usize..old.offsets[oi + 1] as usize
+            });
+            for (w, wall) in walls.iter().enumerate() {
                 if wall.gap(&pos[i], radius[i] + skin).is_some() {
-                    plist.push(i as u32);
-                    idl.push(ids[i]);
-                    // `old` is sorted by id (see below).
-                    let h = old
-                        .binary_search_by_key(&ids[i], |e| e.0)
-                        .map_or(Vec3::zeros(), |k| old[k].1);
-                    hist.push(h);
+                    let h = old_row
+                        .clone()
+                        .find(|&e| old.wall[e] as usize == w)
+                        .map_or(Vec3::zeros(), |e| old.history[e]);
+                    self.wall.push(w as u32);
+                    self.history.push(h);
                 }
             }
-            // Keep ids sorted for the next transfer, with histories alongside.
-            let mut order: Vec<usize> = (0..idl.len()).collect();
-            order.sort_unstable_by_key(|&k| idl[k]);
-            let (p2, h2, i2): (Vec<u32>, Vec<Vec3>, Vec<u64>) = order
-                .iter()
-                .map(|&k| (plist[k], hist[k], idl[k]))
-                .fold((vec![], vec![], vec![]), |mut a, e| {
-                    a.0.push(e.0);
-                    a.1.push(e.1);
-                    a.2.push(e.2);
-                    a
-                });
-            *plist = p2;
-            *hist = h2;
-            *idl = i2;
+            self.offsets.push(self.wall.len() as u32);
+        }
+        self.wall.shrink_to_fit();
+        self.history.shrink_to_fit();
+    }
+
+    /// Whether no (particle, wall) pair is listed.
+    pub(crate) fn is_empty(&self) -> bool {
+        self.wall.is_empty()
+    }
+
+    /// The listed walls of particle `i`, as entry indices.
+    pub(crate) fn row(&self, i: usize) -> std::ops::Range<usize> {
+        match (self.offsets.get(i), self.offsets.get(i + 1)) {
+            (Some(&a), Some(&b)) => a as usize..b as usize,
+            _ => 0..0,
         }
     }
 
     pub(crate) fn memory_bytes(&self) -> usize {
-        self.particle
-            .iter()
-            .map(|v| v.capacity() * 4)
-            .sum::<usize>()
-            + self
-                .history
-                .iter()
-                .map(|v| v.capacity() * 24)
-                .sum::<usize>()
-            + self.ids.iter().map(|v| v.capacity() * 8).sum::<usize>()
+        (self.offsets.capacity() + self.wall.capacity()) * 4
+            + self.history.capacity() * std::mem::size_of::<Vec3>()
     }
 }

@@ -1,21 +1,23 @@
 //! The DEM world: particles, materials, contact law, walls, neighbour list and the step.
 //!
 //! One step of size h (velocity Verlet, see [`crate::integrate`]):
-//! 1. half kick with the forces of the previous step; 2. drift, walls translate;
-//! 3. rebuild the neighbour and wall lists if some particle moved more than half the skin
-//!    (re-sorting the storage by cell every `resort_interval` rebuilds); 4. contact forces:
-//!    every listed pair is evaluated once, in parallel by fixed chunks of owner rows: the
-//!    owner sums its share in entry order, the partner's share of each *contact* is stored
-//!    in the chunk's buffer; then each particle adds its partner shares in the fixed order
-//!    of the transposed index (so 1 and N threads give bitwise the same result), then
-//!    walls; 5. half kick; 6. non-finite check.
+//! 1. half kick with the forces of the previous step and drift, in one pass that also
+//!    zeroes the contact forces and finds the largest displacement; walls translate;
+//! 2. rebuild the neighbour and wall lists if some particle moved more than half the skin
+//!    (re-sorting the storage by cell every `resort_interval` rebuilds); 3. contact forces:
+//!    every listed pair is evaluated once, by fixed chunks of `ROWS` owner rows in three
+//!    phases (chunks c ≡ 0, 1, 2 mod 3), each chunk adding the owner's and the partner's
+//!    share at once into its window of rows c − 1 … c + 1, which the other chunks of its
+//!    phase do not touch; the order of the additions is fixed by the list alone, so 1 and
+//!    N threads give bitwise the same result; then walls, per particle; 4. half kick;
+//!    non-finite check (after the drift and after the kick).
 //!
 //! A requested step above the stable one ([`crate::timestep`]) is refused, or split into
 //! sub-steps when [`SubCycling::Allow`] is given; external forces are held over sub-steps.
 
 use crate::contact::{ContactInput, ContactLaw};
-use crate::integrate::{MIN_LEN, drift, first_non_finite, kick};
-use crate::neighbour::NeighbourList;
+use crate::integrate::{MIN_LEN, first_non_finite, kick_check, kick_drift};
+use crate::neighbour::{ChunkSprings, NeighbourList, ROWS};
 use crate::particles::{ParticleSpec, Particles};
 use crate::timestep::{StepLimits, SubCycling, TimeStepPolicy, hertz_contact_time, rayleigh_time};
 use crate::walls::{Wall, WallLists};
@@ -65,19 +67,15 @@ impl Default for WorldParams {
     }
 }
 
-/// The share of a contact that goes to the second body of a pair (the partner of a
-/// particle pair): the force on the *first* body (subtracted) and the torque on the second.
-/// Also the force and torque of a wall contact on its particle.
+/// The share of a contact that goes to a partner outside its owner's window (see
+/// [`World`]'s force pass): the force on the *owner* (subtracted from the partner's) and
+/// the torque on the partner.
 #[derive(Clone, Copy, Debug, Default)]
-struct PartnerForce {
+struct FarShare {
+    partner: u32,
     force: Vec3,
     torque: Vec3,
 }
-
-/// Owner rows per chunk of the force pass (fixed, so the result is thread-independent).
-const ROWS: usize = MIN_LEN;
-/// `pair_slot` of a listed pair that is not in contact.
-const NO_CONTACT: u32 = u32::MAX;
 
 /// A DEM simulation.
 #[derive(Clone, Debug)]
@@ -90,11 +88,13 @@ pub struct World {
     nlist: NeighbourList,
     wlists: WallLists,
     wall_disp_at_build: Vec<Vec3>,
-    /// Partner shares of the contacts, one buffer per chunk of `ROWS` owner rows.
-    pair_bufs: Vec<Vec<PartnerForce>>,
-    /// Per listed pair: its index in its chunk's buffer, or `NO_CONTACT`.
-    pair_slot: Vec<u32>,
-    wall_buf: Vec<PartnerForce>,
+    /// Partner shares of contacts whose partner lies outside the owner's window, one
+    /// buffer per chunk of `ROWS` owner rows (empty when the storage is sorted by cell
+    /// and a cell layer holds fewer than `ROWS` particles).
+    far: Vec<Vec<FarShare>>,
+    /// The ids of the storage slots at the last list build, kept only from a re-sort or
+    /// a removal until the next build (the springs are carried over by id).
+    ids_at_build: Option<Vec<u64>>,
     dt: f64,
     substeps: usize,
     sub_cycling: SubCycling,
@@ -152,9 +152,8 @@ impl World {
             nlist: NeighbourList::new(0.0),
             wlists: WallLists::default(),
             wall_disp_at_build: Vec::new(),
-            pair_bufs: Vec::new(),
-            pair_slot: Vec::new(),
-            wall_buf: Vec::new(),
+            far: Vec::new(),
+            ids_at_build: None,
             dt: 0.0,
             substeps: 1,
             sub_cycling: SubCycling::Refuse,
@@ -184,6 +183,9 @@ impl World {
 
     /// Removes the particle `id`.
     pub fn remove_particle(&mut self, id: u64) -> Result<(), DemError> {
+        if self.particles.index_of(id).is_some() && self.ids_at_build.is_none() {
+            self.ids_at_build = Some(self.particles.id.clone());
+        }
         self.particles.remove(id)?;
         self.needs_init = true;
         Ok(())
@@ -415,33 +417,40 @@ impl World {
 
     fn substep(&mut self, h: f64) -> Result<(), DemError> {
         let g = self.params.gravity;
-        kick(&mut self.particles, g, 0.5 * h);
-        drift(&mut self.particles, h);
+        let (reference, margin) = self.nlist.reference();
+        let (d2, bad) = kick_drift(&mut self.particles, reference, g, h);
+        let moved = if reference.len() == self.particles.len() && self.nlist.builds() > 0 {
+            d2.sqrt() + margin
+        } else {
+            f64::INFINITY
+        };
         for w in &mut self.walls {
             w.displacement += w.velocity * h;
         }
         self.step += 1;
         self.time += h;
-        if let Some((i, field)) = first_non_finite(&self.particles) {
-            return Err(DemError::NonFinite {
-                id: self.particles.id[i],
-                field,
-                step: self.step,
-            });
+        if bad {
+            self.non_finite()?;
         }
-        if self.needs_rebuild() {
+        if self.needs_rebuild(moved) {
             self.rebuild();
         }
         self.compute_forces(h);
-        kick(&mut self.particles, g, 0.5 * h);
-        if let Some((i, field)) = first_non_finite(&self.particles) {
-            return Err(DemError::NonFinite {
+        if kick_check(&mut self.particles, g, 0.5 * h) {
+            self.non_finite()?;
+        }
+        Ok(())
+    }
+
+    fn non_finite(&self) -> Result<(), DemError> {
+        match first_non_finite(&self.particles) {
+            Some((i, field)) => Err(DemError::NonFinite {
                 id: self.particles.id[i],
                 field,
                 step: self.step,
-            });
+            }),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     fn initialize(&mut self) -> Result<(), DemError> {
@@ -460,6 +469,9 @@ impl World {
         }
         self.check_overlaps()?;
         // Forces at the current state; the tangential springs are not advanced (Δt = 0).
+        let p = &mut self.particles;
+        p.force.iter_mut().for_each(|f| *f = Vec3::zeros());
+        p.torque.iter_mut().for_each(|t| *t = Vec3::zeros());
         self.compute_forces(0.0);
         self.needs_init = false;
         Ok(())
@@ -542,8 +554,7 @@ impl World {
         self.params.skin_fraction * 2.0 * r_max
     }
 
-    fn needs_rebuild(&self) -> bool {
-        let d = self.nlist.max_displacement(&self.particles.position);
+    fn needs_rebuild(&self, d: f64) -> bool {
         let w = self
             .walls
             .iter()
@@ -559,10 +570,8 @@ impl World {
         let interval = self.params.resort_interval;
         if interval > 0 && self.nlist.builds() % interval == 0 && !self.particles.is_empty() {
             let r_max = self.particles.radius.iter().cloned().fold(0.0, f64::max);
-            self.nlist
-                .grid
-                .build(&self.particles.position, 2.0 * r_max + skin);
-            let grid = &self.nlist.grid;
+            let mut grid = crate::neighbour::CellGrid::default();
+            grid.build(&self.particles.position, 2.0 * r_max + skin);
             let p = &self.particles;
             let mut order: Vec<u32> = (0..p.len() as u32).collect();
             let keys: Vec<(usize, u64)> = p
@@ -572,40 +581,105 @@ impl World {
                 .map(|(x, &id)| (grid.cell_index(x), id))
                 .collect();
             order.sort_unstable_by_key(|&k| keys[k as usize]);
+            if self.ids_at_build.is_none() {
+                self.ids_at_build = Some(self.particles.id.clone());
+            }
             self.particles.permute(&order);
         }
         self.nlist = std::mem::take(&mut self.nlist).with_skin(skin);
+        let old_ids = self.ids_at_build.take();
         let p = &self.particles;
-        self.nlist.build(&p.position, &p.radius, &p.id);
+        let old = old_ids.as_deref().unwrap_or(&p.id);
+        self.nlist.build(&p.position, &p.radius, &p.id, old);
         self.wlists
-            .build(&self.walls, &p.position, &p.radius, &p.id, skin);
+            .build(&self.walls, &p.position, &p.radius, &p.id, old, skin);
         self.wall_disp_at_build = self.walls.iter().map(|w| w.displacement).collect();
     }
 
+    /// Adds the contact forces and torques of the current state to the (zeroed) force
+    /// and torque arrays.
+    ///
+    /// Particle pairs, by chunks of `ROWS` owner rows: chunk c writes only to its
+    /// *window*, the rows of chunks c − 1, c and c + 1, so chunks c ≡ k (mod 3) have
+    /// disjoint windows and run in parallel in phase k (k = 0, 1, 2). Each chunk walks its
+    /// rows and entries in order, evaluates each pair once, sums the owner's share in
+    /// entry order and adds the partner's share at once (partners outside the window,
+    /// rare once the storage is sorted by cell, go to the chunk's `far` buffer, added
+    /// after phase 2 in chunk order). Which chunk adds what, and in which order, depends
+    /// only on the list, never on the thread count, so 1 and N threads give bitwise the
+    /// same sums. Then the walls, per particle in wall order.
     fn compute_forces(&mut self, h: f64) {
+        let p = &mut self.particles;
+        let n = p.len();
+        let nl = &mut self.nlist;
+        let n_chunks = n.div_ceil(ROWS);
+        self.far.resize_with(n_chunks, Vec::new);
+        let ctx = PairPass {
+            law: self.law,
+            mats: &self.materials,
+            offsets: &nl.offsets,
+            partner: &nl.partner,
+            pos: &p.position,
+            vel: &p.velocity,
+            om: &p.omega,
+            rad: &p.radius,
+            mass: &p.mass,
+            inr: &p.inertia,
+            mat: &p.material,
+            h,
+        };
+        for phase in 0..3 {
+            let mut tasks = Vec::with_capacity(n_chunks / 3 + 1);
+            let (mut f_rest, mut t_rest) = (&mut p.force[..], &mut p.torque[..]);
+            let mut done = 0;
+            for ((c, springs), far) in nl
+                .springs
+                .iter_mut()
+                .enumerate()
+                .zip(self.far.iter_mut())
+                .skip(phase)
+                .step_by(3)
+            {
+                let (ws, we) = ((c * ROWS).saturating_sub(ROWS), ((c + 2) * ROWS).min(n));
+                let (_, f) = std::mem::take(&mut f_rest).split_at_mut(ws - done);
+                let (fw, f) = f.split_at_mut(we - ws);
+                let (_, t) = std::mem::take(&mut t_rest).split_at_mut(ws - done);
+                let (tw, t) = t.split_at_mut(we - ws);
+                f_rest = f;
+                t_rest = t;
+                done = we;
+                tasks.push(Window {
+                    chunk: c,
+                    start: ws,
+                    force: fw,
+                    torque: tw,
+                    springs,
+                    far,
+                });
+            }
+            tasks
+                .into_par_iter()
+                .with_max_len(1)
+                .for_each(|w| ctx.chunk(w));
+        }
+        for far in &self.far {
+            for s in far {
+                p.force[s.partner as usize] -= s.force;
+                p.torque[s.partner as usize] += s.torque;
+            }
+        }
+        self.wall_forces(h);
+    }
+
+    fn wall_forces(&mut self, h: f64) {
+        if self.wlists.is_empty() {
+            return;
+        }
         let law = self.law;
         let mats = &self.materials;
+        let walls = &self.walls;
+        let wl = &mut self.wlists;
         let p = &mut self.particles;
-        let nl = &mut self.nlist;
-        let n = p.len();
-        let n_chunks = n.div_ceil(ROWS);
-        self.pair_bufs.resize_with(n_chunks, Vec::new);
-        self.pair_slot.resize(nl.partner.len(), NO_CONTACT);
-        // The entries of each chunk of rows, for disjoint mutable slices.
-        let offsets = &nl.offsets;
-        let mut hist_chunks = Vec::with_capacity(n_chunks);
-        let mut slot_chunks = Vec::with_capacity(n_chunks);
-        let (mut h_rest, mut s_rest) = (&mut nl.history[..], &mut self.pair_slot[..]);
-        for c in 0..n_chunks {
-            let len = (offsets[((c + 1) * ROWS).min(n)] - offsets[c * ROWS]) as usize;
-            let (hc, hr) = std::mem::take(&mut h_rest).split_at_mut(len);
-            let (sc, sr) = std::mem::take(&mut s_rest).split_at_mut(len);
-            hist_chunks.push(hc);
-            slot_chunks.push(sc);
-            h_rest = hr;
-            s_rest = sr;
-        }
-        let partner = &nl.partner;
         let (pos, vel, om, rad, mass, inr, mat) = (
             &p.position,
             &p.velocity,
@@ -615,153 +689,56 @@ impl World {
             &p.inertia,
             &p.material,
         );
-        // Pass 1, by chunks of owner rows: each pair is evaluated once; the owner's share
-        // is summed in entry order, the partner's share is stored for pass 2 (contacts
-        // only, `pair_slot` tells where).
+        let offsets = &wl.offsets;
+        let wall_of = &wl.wall;
+        // Rows of MIN_LEN particles, with the springs of their entries.
+        let n = pos.len();
+        let mut hist_rows = Vec::with_capacity(n.div_ceil(MIN_LEN));
+        let mut rest = &mut wl.history[..];
+        for c in 0..n.div_ceil(MIN_LEN) {
+            let len = (offsets[((c + 1) * MIN_LEN).min(n)] - offsets[c * MIN_LEN]) as usize;
+            let (a, b) = std::mem::take(&mut rest).split_at_mut(len);
+            hist_rows.push(a);
+            rest = b;
+        }
         p.force
-            .par_chunks_mut(ROWS)
-            .zip(p.torque.par_chunks_mut(ROWS))
-            .zip(hist_chunks.into_par_iter())
-            .zip(slot_chunks.into_par_iter())
-            .zip(self.pair_bufs.par_iter_mut())
+            .par_chunks_mut(MIN_LEN)
+            .zip(p.torque.par_chunks_mut(MIN_LEN))
+            .zip(hist_rows.into_par_iter())
             .enumerate()
-            .for_each(|(c, ((((fo, to), hist), slot), buf))| {
-                buf.clear();
-                let base = offsets[c * ROWS] as usize;
+            .for_each(|(c, ((fo, to), hist))| {
+                let base = offsets[c * MIN_LEN] as usize;
                 for (k, (f, t)) in fo.iter_mut().zip(to.iter_mut()).enumerate() {
-                    let i = c * ROWS + k;
-                    let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
+                    let i = c * MIN_LEN + k;
                     for e in offsets[i] as usize..offsets[i + 1] as usize {
-                        let j = partner[e] as usize;
+                        let wall = &walls[wall_of[e] as usize];
                         let hist = &mut hist[e - base];
-                        let d = pos[i] - pos[j];
-                        let rs = rad[i] + rad[j];
-                        let dist2 = d.norm_squared();
-                        if dist2 >= rs * rs {
+                        let r = rad[i];
+                        let Some((gap, n)) = wall.gap(&pos[i], r) else {
                             *hist = Vec3::zeros();
-                            slot[e - base] = NO_CONTACT;
                             continue;
-                        }
-                        let dist = dist2.sqrt();
-                        let n = if dist > 0.0 { d / dist } else { Vec3::z() };
-                        let delta = rs - dist;
-                        let (li, lj) = (rad[i] - 0.5 * delta, rad[j] - 0.5 * delta);
-                        let vc = (vel[i] - om[i].cross(&n) * li) - (vel[j] + om[j].cross(&n) * lj);
+                        };
+                        let delta = r - gap;
+                        let li = r - 0.5 * delta;
+                        let vc = vel[i] - om[i].cross(&n) * li - wall.velocity;
                         let input = ContactInput {
                             normal: n,
                             overlap: delta,
                             relative_velocity: vc,
-                            relative_omega: om[i] - om[j],
-                            r_star: rad[i] * rad[j] / rs,
-                            m_star: mass[i] * mass[j] / (mass[i] + mass[j]),
-                            i_star: inr[i] * inr[j] / (inr[i] + inr[j]),
+                            relative_omega: om[i],
+                            r_star: r,
+                            m_star: mass[i],
+                            i_star: inr[i],
                             dt: h,
                         };
                         let o =
-                            law.evaluate(mats.pair(mat[i] as usize, mat[j] as usize), &input, hist);
+                            law.evaluate(mats.pair(mat[i] as usize, wall.material), &input, hist);
                         let arm = n.cross(&o.tangential_force);
-                        fs += o.force;
-                        ts += -arm * li + o.rolling_torque;
-                        slot[e - base] = buf.len() as u32;
-                        if buf.len() == buf.capacity() {
-                            // Grow by 1/8, not 2×: the buffer is kept between steps.
-                            buf.reserve_exact(buf.len() / 8 + 64);
-                        }
-                        buf.push(PartnerForce {
-                            force: o.force,
-                            torque: -arm * lj - o.rolling_torque,
-                        });
+                        *f += o.force;
+                        *t += -arm * li + o.rolling_torque;
                     }
-                    *f = fs;
-                    *t = ts;
                 }
             });
-        // Pass 2, by particle: the partner shares, in the fixed order of the transposed
-        // index, so 1 and N threads give bitwise the same sums.
-        let bufs = &self.pair_bufs;
-        let slots = &self.pair_slot;
-        let nl = &self.nlist;
-        let chunk_of = |e: usize| {
-            // The chunk whose entries hold e: the last c with offsets[c·ROWS] ≤ e.
-            let (mut lo, mut hi) = (0usize, n_chunks);
-            while hi - lo > 1 {
-                let mid = (lo + hi) / 2;
-                if nl.offsets[mid * ROWS] as usize <= e {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            lo
-        };
-        p.force
-            .par_iter_mut()
-            .zip(p.torque.par_iter_mut())
-            .enumerate()
-            .with_min_len(MIN_LEN)
-            .for_each(|(i, (f, t))| {
-                for &e in &nl.t_entries[nl.t_offsets[i] as usize..nl.t_offsets[i + 1] as usize] {
-                    let s = slots[e as usize];
-                    if s == NO_CONTACT {
-                        continue;
-                    }
-                    let b = &bufs[chunk_of(e as usize)][s as usize];
-                    *f -= b.force;
-                    *t += b.torque;
-                }
-            });
-        self.wall_forces(h);
-    }
-
-    fn wall_forces(&mut self, h: f64) {
-        let law = self.law;
-        for (w, wall) in self.walls.iter().enumerate() {
-            let p = &self.particles;
-            let list = &self.wlists.particle[w];
-            self.wall_buf.resize(list.len(), PartnerForce::default());
-            let mats = &self.materials;
-            list.par_iter()
-                .zip(self.wlists.history[w].par_iter_mut())
-                .zip(self.wall_buf.par_iter_mut())
-                .with_min_len(MIN_LEN)
-                .for_each(|((&i, hist), out)| {
-                    let i = i as usize;
-                    let r = p.radius[i];
-                    let Some((gap, n)) = wall.gap(&p.position[i], r) else {
-                        *hist = Vec3::zeros();
-                        *out = PartnerForce::default();
-                        return;
-                    };
-                    let delta = r - gap;
-                    let li = r - 0.5 * delta;
-                    let vc = p.velocity[i] - p.omega[i].cross(&n) * li - wall.velocity;
-                    let input = ContactInput {
-                        normal: n,
-                        overlap: delta,
-                        relative_velocity: vc,
-                        relative_omega: p.omega[i],
-                        r_star: r,
-                        m_star: p.mass[i],
-                        i_star: p.inertia[i],
-                        dt: h,
-                    };
-                    let o = law.evaluate(
-                        mats.pair(p.material[i] as usize, wall.material),
-                        &input,
-                        hist,
-                    );
-                    let arm = n.cross(&o.tangential_force);
-                    *out = PartnerForce {
-                        force: o.force,
-                        torque: -arm * li + o.rolling_torque,
-                    };
-                });
-            let p = &mut self.particles;
-            for (&i, e) in list.iter().zip(&self.wall_buf) {
-                p.force[i as usize] += e.force;
-                p.torque[i as usize] += e.torque;
-            }
-        }
     }
 
     /// Translational plus rotational kinetic energy (J).
@@ -801,12 +778,9 @@ impl World {
         }
         // Before the first step the wall lists are not built yet: no wall contact is
         // listed, so none is counted (regression: this indexed an empty list).
-        for (w, wall) in self.walls.iter().enumerate() {
-            let Some(listed) = self.wlists.particle.get(w) else {
-                continue;
-            };
-            for &i in listed {
-                let i = i as usize;
+        for i in 0..p.len() {
+            for k in self.wlists.row(i) {
+                let wall = &self.walls[self.wlists.wall[k] as usize];
                 if let Some((g, _)) = wall.gap(&p.position[i], p.radius[i]) {
                     let pp = self.materials.pair(p.material[i] as usize, wall.material);
                     e += self.law.normal_energy(pp, p.radius[i], p.radius[i] - g);
@@ -837,13 +811,142 @@ impl World {
     /// Heap bytes held by the world: particles, neighbour list with contact history, wall
     /// lists and force buffers.
     pub fn memory_bytes(&self) -> usize {
-        let pf = std::mem::size_of::<PartnerForce>();
-        let bufs: usize = self.pair_bufs.iter().map(|b| b.capacity()).sum();
+        let far: usize = self.far.iter().map(|b| b.capacity()).sum();
         self.particles.memory_bytes()
             + self.nlist.memory_bytes()
             + self.wlists.memory_bytes()
-            + (bufs + self.wall_buf.capacity()) * pf
-            + self.pair_slot.capacity() * 4
-            + self.pair_bufs.capacity() * std::mem::size_of::<Vec<PartnerForce>>()
+            + far * std::mem::size_of::<FarShare>()
+            + self.far.capacity() * std::mem::size_of::<Vec<FarShare>>()
+            + self.ids_at_build.as_ref().map_or(0, |v| v.capacity() * 8)
+            + self.wall_disp_at_build.capacity() * std::mem::size_of::<Vec3>()
+    }
+}
+
+/// One chunk's share of the pair pass: its rows, and mutable views of the force and
+/// torque of its window (rows `start..`), its springs and its far buffer.
+struct Window<'a> {
+    chunk: usize,
+    start: usize,
+    force: &'a mut [Vec3],
+    torque: &'a mut [Vec3],
+    springs: &'a mut ChunkSprings,
+    far: &'a mut Vec<FarShare>,
+}
+
+/// The read-only inputs of the pair pass.
+struct PairPass<'a> {
+    law: ContactLaw,
+    mats: &'a MaterialTable,
+    offsets: &'a [u32],
+    partner: &'a [u32],
+    pos: &'a [Vec3],
+    vel: &'a [Vec3],
+    om: &'a [Vec3],
+    rad: &'a [f64],
+    mass: &'a [f64],
+    inr: &'a [f64],
+    mat: &'a [u32],
+    h: f64,
+}
+
+impl PairPass<'_> {
+    /// The pairs owned by one chunk's rows, in entry order.
+    fn chunk(&self, w: Window<'_>) {
+        let Window {
+            chunk,
+            start,
+            force,
+            torque,
+            springs,
+            far,
+        } = w;
+        let (pos, vel, om, rad, mass, inr, mat) = (
+            self.pos, self.vel, self.om, self.rad, self.mass, self.inr, self.mat,
+        );
+        let n = pos.len();
+        let rolling = self.law.rolling != crate::RollingModel::None;
+        let rows = chunk * ROWS..((chunk + 1) * ROWS).min(n);
+        let base = self.offsets[rows.start] as usize;
+        let end = start + force.len();
+        far.clear();
+        let ChunkSprings {
+            in_contact,
+            springs,
+        } = springs;
+        for i in rows {
+            let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
+            let (pi, ri) = (pos[i], rad[i]);
+            for e in self.offsets[i] as usize..self.offsets[i + 1] as usize {
+                let j = self.partner[e] as usize;
+                let k = e - base;
+                let (word, bit) = (k / 64, 1u64 << (k % 64));
+                let had = in_contact[word] & bit != 0;
+                let d = pi - pos[j];
+                let rs = ri + rad[j];
+                let dist2 = d.norm_squared();
+                if dist2 >= rs * rs {
+                    if had {
+                        springs.pop_front();
+                        in_contact[word] &= !bit;
+                    }
+                    continue;
+                }
+                let mut hist = if had {
+                    springs.pop_front().unwrap_or_else(Vec3::zeros)
+                } else {
+                    Vec3::zeros()
+                };
+                let dist = dist2.sqrt();
+                let nrm = if dist > 0.0 { d / dist } else { Vec3::z() };
+                let delta = rs - dist;
+                let (li, lj) = (ri - 0.5 * delta, rad[j] - 0.5 * delta);
+                let vc = (vel[i] - om[i].cross(&nrm) * li) - (vel[j] + om[j].cross(&nrm) * lj);
+                let input = ContactInput {
+                    normal: nrm,
+                    overlap: delta,
+                    relative_velocity: vc,
+                    relative_omega: om[i] - om[j],
+                    r_star: ri * rad[j] / rs,
+                    m_star: mass[i] * mass[j] / (mass[i] + mass[j]),
+                    // Read by the rolling model only (saves a division per contact).
+                    i_star: if rolling {
+                        inr[i] * inr[j] / (inr[i] + inr[j])
+                    } else {
+                        0.0
+                    },
+                    dt: self.h,
+                };
+                let o = self.law.evaluate(
+                    self.mats.pair(mat[i] as usize, mat[j] as usize),
+                    &input,
+                    &mut hist,
+                );
+                if springs.len() == springs.capacity() {
+                    // Grow by 1/8, not 2×: the queue is kept between steps.
+                    springs.reserve_exact(springs.len() / 8 + 16);
+                }
+                springs.push_back(hist);
+                in_contact[word] |= bit;
+                let arm = nrm.cross(&o.tangential_force);
+                fs += o.force;
+                ts += -arm * li + o.rolling_torque;
+                let torque_j = -arm * lj - o.rolling_torque;
+                if (start..end).contains(&j) {
+                    force[j - start] -= o.force;
+                    torque[j - start] += torque_j;
+                } else {
+                    if far.len() == far.capacity() {
+                        far.reserve_exact(far.len() / 8 + 16);
+                    }
+                    far.push(FarShare {
+                        partner: j as u32,
+                        force: o.force,
+                        torque: torque_j,
+                    });
+                }
+            }
+            force[i - start] += fs;
+            torque[i - start] += ts;
+        }
     }
 }

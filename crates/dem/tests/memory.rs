@@ -10,7 +10,7 @@ const BED: &str = concat!(
 );
 
 #[test]
-fn spout_bed_holds_at_most_575_bytes_per_particle() {
+fn spout_bed_holds_at_most_330_bytes_per_particle() {
     let bed = state_io::read_bed(BED).unwrap();
     assert_eq!(bed.len(), 24_500);
     let law = ContactLaw::hertz_mindlin();
@@ -41,12 +41,16 @@ fn spout_bed_holds_at_most_575_bytes_per_particle() {
         w.neighbour_list().memory_bytes() as f64 / n,
     );
     // A lower bound that cannot be cheated: positions, velocities, spins, forces, torques,
-    // external force and torque (7 × 24 B), radius, mass, inertia, id, plus 24 B of
-    // spring history per listed pair.
-    let floor = 7.0 * 24.0 + 4.0 * 8.0 + 24.0 * w.neighbour_list().len() as f64 / n;
+    // external force and torque (7 × 24 B), radius, mass, inertia, id, plus a 4 B partner
+    // index per listed pair and 24 B of spring history per contact.
+    let floor = 7.0 * 24.0
+        + 4.0 * 8.0
+        + 4.0 * w.neighbour_list().len() as f64 / n
+        + 24.0 * w.neighbour_list().spring_count() as f64 / n;
     assert!(per >= floor, "{per} < {floor}: memory_bytes misses arrays");
-    // 775 B before the partner-share buffer held contacts only (48 B each, instead of
-    // 72 B for every listed pair) and the owner array was dropped; 561 B measured after.
-    // The goal is 500 B (see the crate README for what is left).
-    assert!(per <= 575.0, "{per:.0} B/particle");
+    // 775 B before the partner-share buffer held contacts only; 561 B after that; 316 B
+    // measured once springs were stored per contact, the partner shares added directly
+    // in a three-phase pass, the wall lists made one per-particle CSR and the reference
+    // positions f32 (see the crate README).
+    assert!(per <= 330.0, "{per:.0} B/particle");
 }

@@ -186,3 +186,55 @@ fn resorting_keeps_ids_and_contact_history() {
         "spin differs by {max_err} (scale {scale})"
     );
 }
+
+#[test]
+fn wide_flat_bed_with_far_partners_is_thread_independent() {
+    // A wide, thin layer: a cell layer of the sorted storage holds far more than the
+    // 1,024 rows of a force chunk, so many partners lie outside their owner's window and
+    // go through the far-share path.
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let law = ContactLaw::hertz_mindlin();
+            let table =
+                MaterialTable::new(vec![mat(1e7, 0.3, 2500.0, 0.8, 0.3)], law.damping).unwrap();
+            let mut w = World::new(table, law, WorldParams::default()).unwrap();
+            let hi = Vec3::new(0.08, 0.08, 0.004);
+            for wall in Wall::box_inside(Vec3::zeros(), hi, 0).unwrap() {
+                w.add_wall(wall).unwrap();
+            }
+            let region = Region::Box {
+                min: Vec3::zeros(),
+                max: hi,
+            };
+            let placed = insert_random(
+                &region,
+                &SizeDistribution::Constant(1e-3),
+                Target::Count(6000),
+                &[],
+                3,
+                1_000_000,
+            )
+            .unwrap();
+            add_placed(&mut w, &placed, 0).unwrap();
+            assert_eq!(w.particles().len(), 6000);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+            for v in w.particles_mut().velocities_mut() {
+                *v = Vec3::new(
+                    rng.random::<f64>() - 0.5,
+                    rng.random::<f64>() - 0.5,
+                    rng.random::<f64>() - 0.5,
+                ) * 0.4;
+            }
+            let dt = w.step_limits().stable;
+            w.set_time_step(dt, SubCycling::Refuse).unwrap();
+            w.run(300).unwrap();
+            assert!(w.contact_count() > 10);
+            by_id(&w)
+        })
+    };
+    assert_eq!(run(1), run(2));
+}

@@ -127,7 +127,7 @@ impl ContactLaw {
     }
 
     /// Evaluates the contact; `history` is the tangential spring of this contact.
-    #[inline]
+    #[inline(always)]
     pub fn evaluate(
         &self,
         p: &PairProperties,
