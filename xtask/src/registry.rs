@@ -151,5 +151,6 @@ pub fn all_cases() -> Vec<Case> {
     cases.extend(crate::cases::mesh::cases());
     cases.extend(crate::cases::dem::cases());
     cases.extend(crate::cases::fluid::cases());
+    cases.extend(crate::cases::interface::cases());
     cases
 }

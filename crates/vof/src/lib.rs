@@ -5,7 +5,8 @@
 //! its volume-averaged form with the fluid fraction ε; and the pressure projection with
 //! faer's conjugate gradients; the interface transport of equations (1)–(2) behind
 //! [`InterfaceScheme`] ([`AlgebraicScheme`]: Weller's compression with a MULES/Zalesak
-//! limiter) and the two-phase step [`TwoPhaseModel`], whose momentum is advected by
+//! limiter; [`GeometricScheme`]: PLIC with Weymouth & Yue's conservative split
+//! advection) and the two-phase step [`TwoPhaseModel`], whose momentum is advected by
 //! the mass flux of the VOF step.
 //!
 //! Layers: [`pressure`] (the Poisson operator, its sparse matrix, Jacobi and multigrid
@@ -81,7 +82,8 @@ mod two_phase;
 pub use error::{FlowError, SolveError};
 pub use flow::{FlowModel, FlowParams, Forcing, MassTransport, StepInfo, VoidFraction};
 pub use interface::{
-    AlgebraicParams, AlgebraicScheme, InterfaceScheme, TransportInfo, TransportInput,
+    AlgebraicParams, AlgebraicScheme, GeometricParams, GeometricScheme, InterfaceScheme,
+    NormalMethod, TransportInfo, TransportInput,
 };
 pub use mixture::{Fluid, Mixture};
 pub use pressure::{

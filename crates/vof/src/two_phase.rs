@@ -115,6 +115,20 @@ impl TwoPhaseModel {
         TwoPhaseModel::new(grid, boundaries, mixture, params, scheme, gamma)
     }
 
+    /// A two-phase flow at rest with the initial liquid fraction `gamma` and the
+    /// geometric (PLIC, Weymouth & Yue) scheme with `interface` parameters.
+    pub fn geometric(
+        grid: &Grid,
+        boundaries: Boundaries,
+        mixture: Mixture,
+        params: FlowParams,
+        interface: crate::GeometricParams,
+        gamma: &CellField,
+    ) -> Result<TwoPhaseModel, FlowError> {
+        let scheme = Box::new(crate::GeometricScheme::new(grid, interface)?);
+        TwoPhaseModel::new(grid, boundaries, mixture, params, scheme, gamma)
+    }
+
     /// A two-phase flow at rest with the initial liquid fraction `gamma` and a given
     /// interface scheme. Errors on fluids with ρ ≤ 0 or μ < 0, and on a γ outside [0, 1]
     /// or non-finite (naming the cell).

@@ -4,6 +4,7 @@ pub mod dem;
 pub mod dem_bench;
 pub mod fluid;
 pub mod fluid_bench;
+pub mod interface;
 pub mod interfoam;
 pub mod mesh;
 pub mod mesh_bench;

@@ -10,8 +10,8 @@
 //! it ([`crate::TwoPhaseModel`]), so that mass and momentum move together.
 //!
 //! Schemes sit behind [`InterfaceScheme`]: [`AlgebraicScheme`] (the paper's
-//! compression with a MULES/FCT limiter, [`limiter`]); a geometric PLIC scheme will
-//! follow behind the same trait.
+//! compression with a MULES/FCT limiter, [`limiter`]) and [`GeometricScheme`] (PLIC
+//! reconstruction with Weymouth & Yue's conservative split advection, [`geometric`]).
 //!
 //! Boundaries: γ ghosts come from the mesh rule [`liquid_fraction_bc`] (used for
 //! gradients and the high-order reconstruction); the flux through a boundary face is
@@ -21,9 +21,11 @@
 //! [`liquid_fraction_bc`]: sluice_mesh::liquid_fraction_bc
 
 mod algebraic;
+pub mod geometric;
 pub mod limiter;
 
 pub use algebraic::{AlgebraicParams, AlgebraicScheme};
+pub use geometric::{GeometricParams, GeometricScheme, NormalMethod};
 
 use sluice_mesh::{Boundaries, CellField, PatchKind, StaggeredVector};
 
