@@ -14,8 +14,8 @@ use sluice_io::output::{CsvSeries, FieldData, OutputError, VtkSeries};
 use sluice_io::scene::{FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
 use sluice_mesh::{Axis, CellField, Grid, Vec3};
 use sluice_vof::{
-    AlgebraicParams, FlowError, FlowParams, Fluid, Forcing, Mixture, PreconditionerKind,
-    SolveError, SolveParams, TimeStepControl, TwoPhaseModel,
+    AlgebraicParams, FlowError, FlowParams, Fluid, Forcing, GeometricParams, Mixture, NormalMethod,
+    PreconditionerKind, SolveError, SolveParams, TimeStepControl, TwoPhaseModel,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -178,9 +178,25 @@ impl FlowSimulation {
             )
             .map_err(setup)?,
             InterfaceScheme::Geometric => {
-                return Err(RunError::Unsupported(format!(
-                    "{origin}: numerics.interface: Geometric is not available in this release; expected Algebraic(c_gamma: …)"
-                )));
+                // ELVIRA in 2-D (the more accurate normal there), mixed Youngs–centred
+                // normals in 3-D.
+                let normal = if scene.is_2d() {
+                    NormalMethod::Elvira
+                } else {
+                    NormalMethod::Mixed
+                };
+                TwoPhaseModel::geometric(
+                    &grid,
+                    boundaries,
+                    mixture,
+                    params,
+                    GeometricParams {
+                        normal,
+                        ..GeometricParams::default()
+                    },
+                    &gamma,
+                )
+                .map_err(setup)?
             }
         };
         let output_dir = scene.resolve_path(&scene.output.directory);

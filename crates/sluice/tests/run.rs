@@ -133,6 +133,25 @@ fn a_tank_at_rest_stays_at_rest_and_writes_fields_diagnostics_and_probes() {
 }
 
 #[test]
+fn the_geometric_scheme_runs_a_collapsing_column_and_keeps_its_volume() {
+    let dir = scene_dir("plic");
+    let text = two_phase_tank("numerics: (interface: Geometric),").replace(
+        "Below(height: 0.03125)",
+        "Box(min: (0.0, 0.0, 0.0), max: (0.025, 0.01, 0.05))",
+    );
+    let mut sim = FlowSimulation::new(load(&dir, &text), "scene.ron").unwrap();
+    assert_eq!(sim.model().scheme().name(), "geometric");
+    let mut last = None;
+    sim.run(|p| last = Some(*p)).unwrap();
+    let p = last.expect("progress");
+    // The column collapses (it moves) and no liquid reaches the outlet by 0.05 s: PLIC
+    // transport conserves the liquid to round-off.
+    assert!(p.max_speed > 0.1, "{p:?}");
+    assert!(p.volume_drift.abs() < 1e-12, "{p:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn a_pressure_solve_that_fails_stops_the_run_and_keeps_the_output() {
     let dir = scene_dir("stall");
     // Two CG iterations cannot reach 1e-14 on a collapsing column.

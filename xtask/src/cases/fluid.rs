@@ -10,8 +10,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sluice_mesh::{Axis, Boundaries, CellField, FaceVelocity, Grid, PatchKind, Side, Vec3};
 use sluice_vof::{
-    AlgebraicParams, FlowModel, FlowParams, Fluid, Forcing, Mixture, PcgSolver, PoissonOperator,
-    PreconditionerKind, PressureSolver, SolveParams, TimeStepControl, TwoPhaseModel,
+    AlgebraicParams, FlowModel, FlowParams, Fluid, Forcing, GeometricParams, Mixture, NormalMethod,
+    PcgSolver, PoissonOperator, PreconditionerKind, PressureSolver, SolveParams, TimeStepControl,
+    TwoPhaseModel,
 };
 
 use crate::registry::{Case, Chart, Metric, Mode, Outcome, Series};
@@ -679,7 +680,20 @@ pub(crate) fn martin_moyce_front() -> Result<Vec<(f64, f64)>, String> {
 ///
 /// Front: [`floor_front`] on the floor row. Residual height: `Σ_k γ h` in the column at
 /// the left wall.
-pub(crate) fn run_dam_break(cells_per_a: usize, t_end: f64) -> Result<DamRun, String> {
+/// Which interface scheme a dam-break run uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Scheme {
+    /// The paper's compression scheme (C_γ = 1, MULES).
+    Algebraic,
+    /// PLIC with ELVIRA normals, Weymouth–Yue split advection.
+    Geometric,
+}
+
+pub(crate) fn run_dam_break(
+    cells_per_a: usize,
+    t_end: f64,
+    scheme: Scheme,
+) -> Result<DamRun, String> {
     let a = DAM_A;
     let h = a / cells_per_a as f64;
     let (nx, nz) = (8 * cells_per_a, (2.5 * cells_per_a as f64).round() as usize);
@@ -707,9 +721,23 @@ pub(crate) fn run_dam_break(cells_per_a: usize, t_end: f64) -> Result<DamRun, St
         cfl: 0.3,
         ..FlowParams::default()
     };
-    let mut m =
-        TwoPhaseModel::algebraic(&g, b, mixture, params, AlgebraicParams::default(), &gamma)
-            .map_err(|e| e.to_string())?;
+    let mut m = match scheme {
+        Scheme::Algebraic => {
+            TwoPhaseModel::algebraic(&g, b, mixture, params, AlgebraicParams::default(), &gamma)
+        }
+        Scheme::Geometric => TwoPhaseModel::geometric(
+            &g,
+            b,
+            mixture,
+            params,
+            GeometricParams {
+                normal: NormalMethod::Elvira,
+                ..GeometricParams::default()
+            },
+            &gamma,
+        ),
+    }
+    .map_err(|e| e.to_string())?;
     let v0 = m.liquid_volume();
     let mut control = TimeStepControl::new(1e-3, 1.2);
     let (t_front, t_height) = ((2.0 * 9.81 / a).sqrt(), (9.81 / a).sqrt());
@@ -781,7 +809,7 @@ fn dam_break(mode: Mode) -> Result<Outcome, String> {
     let src_height = "Martin & Moyce (1952) Table 6, n² = 2, τ = t√(g/a) ≤ 3";
     let mut runs = Vec::new();
     for &c in sizes {
-        runs.push(run_dam_break(c, t_end)?);
+        runs.push(run_dam_break(c, t_end, Scheme::Algebraic)?);
     }
     let mut metrics = Vec::new();
     let finest = runs.len() - 1;

@@ -13,7 +13,7 @@ use sluice_vof::{
     AlgebraicParams, FlowParams, Fluid, Forcing, Mixture, TimeStepControl, TwoPhaseModel,
 };
 
-use super::fluid::{martin_moyce_front, mean_deviation, run_dam_break};
+use super::fluid::{Scheme, martin_moyce_front, mean_deviation, run_dam_break};
 use super::interfoam;
 use crate::bench::{BenchCase, BenchResult, Figure};
 
@@ -51,7 +51,7 @@ fn dam_break_2d(quick: bool) -> BenchResult {
     };
     let mut rows = Vec::new();
     for &c in sizes {
-        let r = run_dam_break(c, t_end_2d())?;
+        let r = run_dam_break(c, t_end_2d(), Scheme::Algebraic)?;
         eprintln!(
             "    a/{c}: {} cells, {} steps, {:.2} s ({:.0} % pressure, {:.1} CG iterations a step)",
             r.cells,
@@ -182,7 +182,8 @@ fn interfoam_bench(quick: bool) -> BenchResult {
     let mut rows = Vec::new();
     for &c in sizes {
         let foam = interfoam::run(&exe, c, t_end, t_end / 40.0)?;
-        let ours = run_dam_break(c, t_end)?;
+        let ours = run_dam_break(c, t_end, Scheme::Algebraic)?;
+        let plic = run_dam_break(c, t_end, Scheme::Geometric)?;
         if foam.cells != ours.cells {
             return Err(format!(
                 "a/{c}: interFoam mesh has {} cells, sluice {}",
@@ -194,13 +195,15 @@ fn interfoam_bench(quick: bool) -> BenchResult {
         let ours_speed = ours.cells as f64 * ours.steps as f64 / ours.seconds;
         let dz = |front: &[(f64, f64)]| mean_deviation(front, &reference, 0.175, 3.0);
         eprintln!(
-            "    a/{c}: interFoam {} steps {:.2} s, sluice {} steps {:.2} s; mean |ΔZ| (shifted) interFoam {:.3}, sluice {:.3}",
+            "    a/{c}: interFoam {} steps {:.2} s, sluice {} steps {:.2} s (PLIC {:.2} s); mean |ΔZ| (shifted) interFoam {:.3}, sluice {:.3} (PLIC {:.3})",
             foam.steps,
             foam.seconds,
             ours.steps,
             ours.seconds,
+            plic.seconds,
             dz(&foam.front),
-            dz(&ours.front)
+            dz(&ours.front),
+            dz(&plic.front)
         );
         let fig = |name: String, value: f64, unit: &'static str| Figure {
             name,
@@ -238,6 +241,16 @@ fn interfoam_bench(quick: bool) -> BenchResult {
                 format!("sluice front mean |dZ| shifted a/{c}"),
                 dz(&ours.front),
                 "mean |dZ|",
+            ),
+            fig(
+                format!("sluice-plic front mean |dZ| shifted a/{c}"),
+                dz(&plic.front),
+                "mean |dZ|",
+            ),
+            fig(
+                format!("sluice-plic dam-break-2d a/{c} (same case)"),
+                plic.cells as f64 * plic.steps as f64 / plic.seconds,
+                "cell-steps/s",
             ),
             fig(
                 format!("interfoam front mean |dZ| raw a/{c}"),
