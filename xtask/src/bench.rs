@@ -105,3 +105,13 @@ pub fn baseline_triad() -> f64 {
     });
     n as f64 / t
 }
+
+/// CPU time of the calling thread (s), from Linux's `/proc/thread-self/schedstat` (its
+/// first field is the time on the CPU in ns); `None` where that file does not exist.
+/// Used to compare with other programs' CPU times on a shared machine, where wall time
+/// also counts the time other jobs held the core.
+pub fn thread_cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}

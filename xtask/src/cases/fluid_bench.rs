@@ -161,7 +161,8 @@ fn dam_break_3d(quick: bool) -> BenchResult {
 }
 
 /// interFoam and sluice on the same 2-D dam break to T = 3, one core each: cell-steps
-/// per second (interFoam's CPU time of its time loop), the ratio per core, the ratio of
+/// per CPU second (interFoam's `ExecutionTime` of its time loop, sluice's thread CPU
+/// time of the whole run, set-up included), the ratio per core, the ratio of
 /// times to solution (each at its own stable step: interFoam's tutorial Courant number
 /// 1, sluice's 0.3), and the mean front deviation |ΔZ| over Martin & Moyce's points with
 /// T ≤ 3, with the customary shift of T by +0.175.
@@ -182,8 +183,18 @@ fn interfoam_bench(quick: bool) -> BenchResult {
     let mut rows = Vec::new();
     for &c in sizes {
         let foam = interfoam::run(&exe, c, t_end, t_end / 40.0)?;
-        let ours = run_dam_break(c, t_end, Scheme::Algebraic)?;
-        let plic = run_dam_break(c, t_end, Scheme::Geometric)?;
+        // CPU time against interFoam's CPU time (`ExecutionTime`): the machines are
+        // shared, and wall time would also count other jobs' turns on the core.
+        let cpu0 = crate::bench::thread_cpu_seconds();
+        let mut ours = run_dam_break(c, t_end, Scheme::Algebraic)?;
+        if let (Some(a), Some(b)) = (cpu0, crate::bench::thread_cpu_seconds()) {
+            ours.seconds = b - a;
+        }
+        let cpu0 = crate::bench::thread_cpu_seconds();
+        let mut plic = run_dam_break(c, t_end, Scheme::Geometric)?;
+        if let (Some(a), Some(b)) = (cpu0, crate::bench::thread_cpu_seconds()) {
+            plic.seconds = b - a;
+        }
         if foam.cells != ours.cells {
             return Err(format!(
                 "a/{c}: interFoam mesh has {} cells, sluice {}",
