@@ -152,5 +152,6 @@ pub fn all_cases() -> Vec<Case> {
     cases.extend(crate::cases::dem::cases());
     cases.extend(crate::cases::fluid::cases());
     cases.extend(crate::cases::interface::cases());
+    cases.extend(crate::cases::interface_drop::cases());
     cases
 }

@@ -13,7 +13,9 @@
 //! preconditioners, [`PcgSolver`]) → [`momentum`] (advection, viscous stress,
 //! mass-consistent advection) → [`projection`] (predictor, pressure, correction) →
 //! [`timestep`] (limits) → [`FlowModel`] (one step, no time loop); [`interface`]
-//! (γ transport) → [`TwoPhaseModel`] (γ, ρ(γ), μ(γ), then the flow step).
+//! (γ transport) → [`TwoPhaseModel`] (γ, ρ(γ), μ(γ), then the flow step);
+//! [`surface_tension`] (CSF curvature, balanced-force face force, capillary limit),
+//! switched on with [`TwoPhaseModel::set_surface_tension`].
 //!
 //! ```
 //! use sluice_mesh::{Boundaries, Grid};
@@ -76,6 +78,7 @@ mod mixture;
 pub mod momentum;
 pub mod pressure;
 pub mod projection;
+pub mod surface_tension;
 pub mod timestep;
 mod two_phase;
 
@@ -90,5 +93,6 @@ pub use pressure::{
     Jacobi, Multigrid, PcgSolver, PoissonMatrix, PoissonOperator, Preconditioner,
     PreconditionerKind, PressureSolver, SolveInfo, SolveParams,
 };
+pub use surface_tension::{CurvatureMethod, SurfaceForce, SurfaceTension, capillary_dt};
 pub use timestep::{DtLimit, DtLimits, TimeStepControl};
 pub use two_phase::{TwoPhaseLimits, TwoPhaseModel, TwoPhaseStepInfo};

@@ -21,6 +21,11 @@
 //! `−(g·x)∇ρ` would also balance a tilted interface better, but it needs the
 //! reference-height bookkeeping of a modified pressure at every outlet; the scenes
 //! here do not need it yet.
+//!
+//! Surface tension (off unless [`TwoPhaseModel::set_surface_tension`] gives σ > 0) is
+//! the face force `σ κ_f (∇γ)_f` of [`crate::surface_tension`], computed from γ^{n+1}
+//! and added to the step's face source, so it sits beside `ρ_f g` in the predictor and
+//! is balanced by `∇p` in the same way; its capillary limit joins [`TwoPhaseLimits`].
 
 use sluice_mesh::{
     Axis, Bc, Boundaries, CellField, FaceLocation, Field, Grid, PatchKind, Side, StaggeredVector,
@@ -29,6 +34,7 @@ use sluice_mesh::{
 
 use crate::interface::{InterfaceScheme, TransportInfo, TransportInput, liquid_volume};
 use crate::momentum::control_volume_mass_change;
+use crate::surface_tension::{SurfaceForce, SurfaceTension, capillary_dt};
 use crate::timestep::DtLimit;
 use crate::{
     AlgebraicParams, AlgebraicScheme, DtLimits, FlowError, FlowModel, FlowParams, Forcing,
@@ -44,24 +50,36 @@ pub struct TwoPhaseStepInfo {
     pub interface: TransportInfo,
 }
 
-/// The limits of a two-phase step: the flow's and the interface scheme's.
+/// The limits of a two-phase step: the flow's, the interface scheme's and the
+/// capillary one.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TwoPhaseLimits {
     /// Advective and viscous limits of the flow.
     pub flow: DtLimits,
     /// The interface scheme's limit.
     pub interface: DtLimit,
+    /// The capillary limit `"capillary"` of explicit surface tension
+    /// ([`capillary_dt`]); infinite for σ = 0.
+    pub capillary: DtLimit,
 }
 
 impl TwoPhaseLimits {
     /// All limits.
-    pub fn all(&self) -> [DtLimit; 3] {
-        [self.flow.advective, self.flow.viscous, self.interface]
+    pub fn all(&self) -> [DtLimit; 4] {
+        [
+            self.flow.advective,
+            self.flow.viscous,
+            self.interface,
+            self.capillary,
+        ]
     }
 
     /// The smallest.
     pub fn min(&self) -> f64 {
-        self.flow.min().min(self.interface.dt)
+        self.flow
+            .min()
+            .min(self.interface.dt)
+            .min(self.capillary.dt)
     }
 }
 
@@ -82,6 +100,8 @@ pub struct TwoPhaseModel {
     mass_flux: StaggeredVector,
     mass_old: StaggeredVector,
     mass_new: StaggeredVector,
+    surface: Option<SurfaceForce>,
+    source: Option<StaggeredVector>,
 }
 
 /// Ghost rule of the mass flux: a boundary face keeps its value (normal component),
@@ -176,6 +196,8 @@ impl TwoPhaseModel {
             mass_flux: StaggeredVector::zeros(grid),
             mass_old: StaggeredVector::zeros(grid),
             mass_new: StaggeredVector::zeros(grid),
+            surface: None,
+            source: None,
         };
         m.update_properties()?;
         Ok(m)
@@ -189,6 +211,30 @@ impl TwoPhaseModel {
         self.viscosity
             .par_set_interior(|[i, j, k]| mix.viscosity(g.get(i, j, k)));
         self.flow.set_properties(&self.density, &self.viscosity)
+    }
+
+    /// Sets the surface tension (σ = 0, the default, switches it off and frees its work
+    /// fields). Errors as [`SurfaceTension::validate`].
+    pub fn set_surface_tension(&mut self, surface: SurfaceTension) -> Result<(), FlowError> {
+        surface.validate()?;
+        self.surface = if surface.is_active() {
+            Some(SurfaceForce::new(self.flow.grid(), surface)?)
+        } else {
+            None
+        };
+        Ok(())
+    }
+
+    /// The surface-tension parameters (σ = 0 when off).
+    pub fn surface_tension(&self) -> SurfaceTension {
+        self.surface
+            .as_ref()
+            .map_or_else(SurfaceTension::default, |s| *s.params())
+    }
+
+    /// The surface force of the last step (curvature, face force), `None` when σ = 0.
+    pub fn surface_force(&self) -> Option<&SurfaceForce> {
+        self.surface.as_ref()
     }
 
     /// The flow part (velocity, pressure, properties).
@@ -226,13 +272,24 @@ impl TwoPhaseModel {
         self.flow.set_velocity(u)
     }
 
-    /// The limits of the next step: the flow's and the interface scheme's (with the
-    /// face flux `ε_f u` of the current state).
+    /// The limits of the next step: the flow's, the interface scheme's (with the face
+    /// flux `ε_f u` of the current state) and the capillary one.
     pub fn max_dt(&mut self) -> TwoPhaseLimits {
         self.volume_flux();
+        let grid = self.flow.grid();
+        let h = Axis::ALL
+            .into_iter()
+            .filter(|a| grid.is_active(*a))
+            .map(|a| grid.h(a))
+            .fold(f64::INFINITY, f64::min);
+        let sigma = self.surface_tension().coefficient;
         TwoPhaseLimits {
             flow: self.flow.max_dt(),
             interface: self.scheme.max_dt(&self.flux, Some(&self.eps_cell)),
+            capillary: DtLimit {
+                name: "capillary",
+                dt: capillary_dt(&self.mixture, sigma, h),
+            },
         }
     }
 
@@ -350,11 +407,36 @@ impl TwoPhaseModel {
             mass_old: &self.mass_old,
             mass_new: &self.mass_new,
         };
+        let mut forcing = *forcing;
+        if let Some(surface) = self.surface.as_mut() {
+            let force = surface.compute(&self.gamma, &boundaries, t + dt)?;
+            forcing.source = Some(match forcing.source {
+                None => force,
+                Some(user) => {
+                    user.x.check_same_grid(force.grid())?;
+                    let sum = self
+                        .source
+                        .get_or_insert_with(|| StaggeredVector::zeros(force.grid()));
+                    add_into(user, force, sum);
+                    sum
+                }
+            });
+        }
         let flow = self
             .flow
-            .step_with_transport(dt, forcing, Some(transport))?;
+            .step_with_transport(dt, &forcing, Some(transport))?;
         Ok(TwoPhaseStepInfo { flow, interface })
     }
+}
+
+/// `out = a + b` on every interior face.
+fn add_into(a: &StaggeredVector, b: &StaggeredVector, out: &mut StaggeredVector) {
+    out.x
+        .par_set_interior(|[i, j, k]| a.x.get(i, j, k) + b.x.get(i, j, k));
+    out.y
+        .par_set_interior(|[i, j, k]| a.y.get(i, j, k) + b.y.get(i, j, k));
+    out.z
+        .par_set_interior(|[i, j, k]| a.z.get(i, j, k) + b.z.get(i, j, k));
 }
 
 fn mass_flux_axis<L: FaceLocation>(

@@ -5,6 +5,7 @@ pub mod dem_bench;
 pub mod fluid;
 pub mod fluid_bench;
 pub mod interface;
+pub mod interface_drop;
 pub mod interfoam;
 pub mod mesh;
 pub mod mesh_bench;

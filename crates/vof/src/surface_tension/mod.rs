@@ -1,0 +1,216 @@
+//! Surface tension, equation (7) of Li & Li (2017): `F_s = σκ∇γ` (the continuum surface
+//! force, Brackbill, Kothe & Zemach 1992, J. Comput. Phys. 100:335), in balanced-force
+//! form (Francois et al. 2006, J. Comput. Phys. 213:141).
+//!
+//! The force lives on the faces where the pressure gradient lives, with the same face
+//! difference for `∇γ` as for `∇p`:
+//!
+//! `F_f = σ κ_f (γ_c − γ_{c−e_a})/h_a`, `κ_f = (κ_{c−e_a} + κ_c)/2`,
+//!
+//! and it enters the momentum predictor beside `ρ_f g` ([`crate::projection`]). The
+//! projection then balances it face by face: with a curvature that is constant over the
+//! interface (a circle or sphere with exact `κ`, [`CurvatureMethod::Prescribed`]), `F` is
+//! the discrete gradient of `σκγ` and the pressure absorbs it exactly, so a static drop
+//! stays at rest to the solver tolerance and `p_in − p_out = σκ`. With an estimated
+//! curvature the residual ("spurious") currents are set by the curvature error alone.
+//!
+//! The curvature is CSF's, equation (8), from a smoothed γ ([`curvature`]). The explicit
+//! treatment limits the step by the capillary-wave condition [`capillary_dt`].
+//! `σ = 0` switches the force off and costs nothing.
+
+pub mod curvature;
+
+use sluice_mesh::{
+    Axis, Bc, Boundaries, CellField, FaceLocation, Field, Grid, PatchKind, Side, StaggeredVector,
+    fill_ghosts, liquid_fraction_bc,
+};
+
+pub use curvature::CsfCurvature;
+
+use crate::{FlowError, Mixture};
+
+/// How the interface curvature is estimated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CurvatureMethod {
+    /// CSF, equation (8): `κ = −∇·(∇γ̃/|∇γ̃|)` from `γ` smoothed by
+    /// `smoothing_passes` passes of the 1-2-1 filter ([`CsfCurvature`]).
+    Csf {
+        /// Passes of the 1-2-1 filter (4 is the default: see `tests/surface_tension.rs` for the cell errors at 0–8 passes; 0 differentiates the raw γ).
+        smoothing_passes: usize,
+    },
+    /// A curvature given everywhere (m⁻¹), e.g. `1/R` for a circle: the verification
+    /// device of Francois et al. (2006, § 4.1) that separates the balance of the force
+    /// from the accuracy of the curvature.
+    Prescribed(f64),
+}
+
+impl Default for CurvatureMethod {
+    fn default() -> Self {
+        CurvatureMethod::Csf {
+            smoothing_passes: 4,
+        }
+    }
+}
+
+/// The surface-tension parameters of a two-phase flow.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceTension {
+    /// Surface-tension coefficient σ (N m⁻¹); 0 switches the force off.
+    pub coefficient: f64,
+    /// The curvature estimate.
+    pub curvature: CurvatureMethod,
+}
+
+impl Default for SurfaceTension {
+    /// No surface tension (σ = 0), CSF curvature if switched on.
+    fn default() -> Self {
+        SurfaceTension {
+            coefficient: 0.0,
+            curvature: CurvatureMethod::default(),
+        }
+    }
+}
+
+impl SurfaceTension {
+    /// σ (N m⁻¹) with the default CSF curvature.
+    pub fn csf(coefficient: f64) -> SurfaceTension {
+        SurfaceTension {
+            coefficient,
+            curvature: CurvatureMethod::default(),
+        }
+    }
+
+    /// Whether the force is on (σ > 0).
+    pub fn is_active(&self) -> bool {
+        self.coefficient > 0.0
+    }
+
+    /// Errors on a negative or non-finite σ or a non-finite prescribed curvature.
+    pub fn validate(&self) -> Result<(), FlowError> {
+        if !(self.coefficient >= 0.0 && self.coefficient.is_finite()) {
+            return Err(FlowError::InvalidInput(format!(
+                "surface tension {} N/m; expected σ ≥ 0",
+                self.coefficient
+            )));
+        }
+        if let CurvatureMethod::Prescribed(k) = self.curvature
+            && !k.is_finite()
+        {
+            return Err(FlowError::InvalidInput(format!(
+                "prescribed curvature {k} 1/m; expected a finite number"
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The capillary time-step limit of explicit surface tension (Brackbill et al.
+/// 1992): `Δt ≤ sqrt((ρ_l + ρ_g) h³ / (4π σ))`, `h` the smallest active spacing;
+/// `f64::INFINITY` for σ = 0.
+pub fn capillary_dt(mixture: &Mixture, coefficient: f64, h: f64) -> f64 {
+    if coefficient > 0.0 {
+        let rho = mixture.liquid.density + mixture.gas.density;
+        (rho * h.powi(3) / (4.0 * std::f64::consts::PI * coefficient)).sqrt()
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The balanced-force surface tension of a grid: curvature and face force, with their
+/// work fields (allocated once).
+#[derive(Debug, Clone)]
+pub struct SurfaceForce {
+    params: SurfaceTension,
+    csf: CsfCurvature,
+    gamma: CellField,
+    kappa: CellField,
+    force: StaggeredVector,
+}
+
+fn zero_gradient(_: &PatchKind, _: Side, _: f64) -> Bc {
+    Bc::Neumann(0.0)
+}
+
+impl SurfaceForce {
+    /// Work fields for `grid`; errors as [`SurfaceTension::validate`].
+    pub fn new(grid: &Grid, params: SurfaceTension) -> Result<SurfaceForce, FlowError> {
+        params.validate()?;
+        Ok(SurfaceForce {
+            params,
+            csf: CsfCurvature::new(grid),
+            gamma: CellField::zeros(grid),
+            kappa: CellField::zeros(grid),
+            force: StaggeredVector::zeros(grid),
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &SurfaceTension {
+        &self.params
+    }
+
+    /// The face force `σ κ_f (∇γ)_f` (N m⁻³) of the liquid fraction `gamma` (interior
+    /// samples) at time `time`, on every face (boundary faces included; the projection
+    /// uses only its unknown faces).
+    pub fn compute(
+        &mut self,
+        gamma: &CellField,
+        boundaries: &Boundaries,
+        time: f64,
+    ) -> Result<&StaggeredVector, FlowError> {
+        self.gamma.copy_from(gamma)?;
+        fill_ghosts(&mut self.gamma, boundaries, time, liquid_fraction_bc)?;
+        match self.params.curvature {
+            CurvatureMethod::Csf { smoothing_passes } => {
+                let k = self
+                    .csf
+                    .compute(&self.gamma, boundaries, time, smoothing_passes)?;
+                self.kappa.copy_from(k)?;
+            }
+            CurvatureMethod::Prescribed(k) => self.kappa.fill(k),
+        }
+        fill_ghosts(&mut self.kappa, boundaries, time, zero_gradient)?;
+        let sigma = self.params.coefficient;
+        force_axis(&self.gamma, &self.kappa, sigma, &mut self.force.x);
+        force_axis(&self.gamma, &self.kappa, sigma, &mut self.force.y);
+        force_axis(&self.gamma, &self.kappa, sigma, &mut self.force.z);
+        Ok(&self.force)
+    }
+
+    /// The cell curvature of the last [`SurfaceForce::compute`] (m⁻¹; meaningful in
+    /// and next to interface cells).
+    pub fn curvature(&self) -> &CellField {
+        &self.kappa
+    }
+
+    /// The face force of the last [`SurfaceForce::compute`] (N m⁻³).
+    pub fn force(&self) -> &StaggeredVector {
+        &self.force
+    }
+}
+
+/// `σ (κ_{c−e} + κ_c)/2 (γ_c − γ_{c−e})/h` on the faces normal to `L::AXIS`.
+fn force_axis<L: FaceLocation>(
+    gamma: &CellField,
+    kappa: &CellField,
+    sigma: f64,
+    out: &mut Field<L>,
+) {
+    let axis: Axis = L::AXIS;
+    if !gamma.grid().is_active(axis) {
+        out.par_set_interior(|_| 0.0);
+        return;
+    }
+    let a = axis.index();
+    let inv_h = 1.0 / gamma.grid().h(axis);
+    out.par_set_interior(|[i, j, k]| {
+        let mut lo = [i, j, k];
+        lo[a] -= 1;
+        let dg = gamma.get(i, j, k) - gamma.get(lo[0], lo[1], lo[2]);
+        if dg == 0.0 {
+            return 0.0;
+        }
+        let kf = 0.5 * (kappa.get(i, j, k) + kappa.get(lo[0], lo[1], lo[2]));
+        sigma * kf * dg * inv_h
+    });
+}
