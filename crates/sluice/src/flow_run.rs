@@ -1,6 +1,6 @@
 //! The time loop of a gas–liquid scene without particles: the two-phase flow of
 //! `sluice-vof` (interface transport, equations (1)–(2) of Li & Li 2017, then momentum
-//! and pressure) stepped at the adaptive step of its limits, with cell fields written as
+//! and pressure, with the surface tension of equations (7)–(8) when σ > 0) stepped at the adaptive step of its limits, with cell fields written as
 //! a ParaView series, a diagnostics CSV and probe values at each output interval.
 //!
 //! A step that fails — a pressure solve that does not converge, a non-finite value —
@@ -8,14 +8,14 @@
 //! the residual); the residual history of a failed solve is written to
 //! `pressure-residuals.csv` beside the output. Files already written stay intact.
 
-use crate::{FluidModel, Plan, RunError};
+use crate::{Plan, RunError};
 use sluice_io::Scene;
 use sluice_io::output::{CsvSeries, FieldData, OutputError, VtkSeries};
-use sluice_io::scene::{FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
+use sluice_io::scene::{Curvature, FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
 use sluice_mesh::{Axis, CellField, Grid, Vec3};
 use sluice_vof::{
     AlgebraicParams, FlowError, FlowParams, Fluid, Forcing, GeometricParams, Mixture, NormalMethod,
-    PreconditionerKind, SolveError, SolveParams, TimeStepControl, TwoPhaseModel,
+    PreconditionerKind, SolveError, SolveParams, SurfaceTension, TimeStepControl, TwoPhaseModel,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -120,16 +120,17 @@ impl FlowSimulation {
                 "{origin}: a single-phase fluid run is not available in this release; give both `fluids.liquid` and `fluids.gas`"
             )));
         };
-        let mut notices = Vec::new();
-        if let FluidModel::TwoPhase {
-            surface_tension: Some(st),
-            ..
-        } = &plan.fluid
-        {
-            notices.push(format!(
-                "surface tension ({st}) is not modelled in this release: the run ignores it (fine where the Weber and Bond numbers are large, as in a dam break)"
-            ));
-        }
+        let notices = Vec::new();
+        let sigma = scene.fluids.surface_tension;
+        let surface_tension = match (sigma > 0.0, scene.numerics.curvature) {
+            (false, _) => None,
+            (true, Curvature::Csf) => Some(SurfaceTension::csf(sigma)),
+            (true, Curvature::HeightFunction) => {
+                return Err(RunError::Unsupported(format!(
+                    "{origin}: numerics.curvature: HeightFunction is not available in this release; expected Csf"
+                )));
+            }
+        };
         let numerics = &scene.numerics;
         let preconditioner = match numerics.pressure.preconditioner {
             Preconditioner::Jacobi => PreconditionerKind::Jacobi,
@@ -199,6 +200,10 @@ impl FlowSimulation {
                 .map_err(setup)?
             }
         };
+        let mut model = model;
+        if let Some(st) = surface_tension {
+            model.set_surface_tension(st).map_err(setup)?;
+        }
         let output_dir = scene.resolve_path(&scene.output.directory);
         std::fs::create_dir_all(&output_dir).map_err(|e| OutputError::Io {
             path: output_dir.clone(),
