@@ -182,7 +182,10 @@ fn interfoam_bench(quick: bool) -> BenchResult {
     let t_end = t_end_2d();
     let mut rows = Vec::new();
     for &c in sizes {
-        let foam = interfoam::run(&exe, c, t_end, t_end / 40.0)?;
+        let foam = interfoam::run(&exe, c, t_end, t_end / 40.0, 1.0)?;
+        // interFoam at sluice's Courant number 0.3: how much of its front error is the
+        // damping of its larger steps.
+        let foam_small = interfoam::run(&exe, c, t_end, t_end / 40.0, 0.3)?;
         // CPU time against interFoam's CPU time (`ExecutionTime`): the machines are
         // shared, and wall time would also count other jobs' turns on the core.
         let cpu0 = crate::bench::thread_cpu_seconds();
@@ -206,13 +209,14 @@ fn interfoam_bench(quick: bool) -> BenchResult {
         let ours_speed = ours.cells as f64 * ours.steps as f64 / ours.seconds;
         let dz = |front: &[(f64, f64)]| mean_deviation(front, &reference, 0.175, 3.0);
         eprintln!(
-            "    a/{c}: interFoam {} steps {:.2} s, sluice {} steps {:.2} s (PLIC {:.2} s); mean |ΔZ| (shifted) interFoam {:.3}, sluice {:.3} (PLIC {:.3})",
+            "    a/{c}: interFoam {} steps {:.2} s, sluice {} steps {:.2} s (PLIC {:.2} s); mean |ΔZ| (shifted) interFoam {:.3} (at Co 0.3: {:.3}), sluice {:.3} (PLIC {:.3})",
             foam.steps,
             foam.seconds,
             ours.steps,
             ours.seconds,
             plic.seconds,
             dz(&foam.front),
+            dz(&foam_small.front),
             dz(&ours.front),
             dz(&plic.front)
         );
@@ -251,6 +255,11 @@ fn interfoam_bench(quick: bool) -> BenchResult {
             fig(
                 format!("sluice front mean |dZ| shifted a/{c}"),
                 dz(&ours.front),
+                "mean |dZ|",
+            ),
+            fig(
+                format!("interfoam Co 0.3 front mean |dZ| shifted a/{c}"),
+                dz(&foam_small.front),
                 "mean |dZ|",
             ),
             fig(

@@ -1,7 +1,7 @@
 //! OpenFOAM's interFoam on the Martin & Moyce (1952) dam break, for `cargo xtask bench
 //! fluid`: writes the case (the settings of interFoam's `laminar/damBreak` tutorial of
 //! OpenFOAM v1912 — MULES with `cAlpha` 1, PIMPLE with 3 pressure correctors, PCG/DIC,
-//! `maxCo` = `maxAlphaCo` = 1 — on sluice's tank 8a × 2.5a without the tutorial's
+//! `maxCo` = `maxAlphaCo` = 1, or another Courant number — on sluice's tank 8a × 2.5a without the tutorial's
 //! obstacle, water 998.2 kg/m³, air 1.2 kg/m³, no surface tension), runs `blockMesh` and
 //! `interFoam` serially, and reads back the step count, the CPU time and the surge front
 //! on the floor row of every written time.
@@ -52,25 +52,33 @@ fn foam_file(class: &str, object: &str, body: &str) -> String {
 }
 
 /// Runs interFoam on the dam break with `cells_per_a` cells across the column, to
-/// `t_end` seconds, writing γ every `write_interval` seconds.
+/// `t_end` seconds, at `maxCo` = `maxAlphaCo` = `max_co` (the tutorial's is 1), writing γ
+/// every `write_interval` seconds.
 pub fn run(
     exe: &str,
     cells_per_a: usize,
     t_end: f64,
     write_interval: f64,
+    max_co: f64,
 ) -> Result<FoamRun, String> {
     let dir = std::env::temp_dir().join(format!(
         "sluice-interfoam-{}-{cells_per_a}",
         std::process::id()
     ));
     let _ = std::fs::remove_dir_all(&dir);
-    let result = write_case(&dir, cells_per_a, t_end, write_interval)
+    let result = write_case(&dir, cells_per_a, t_end, write_interval, max_co)
         .and_then(|cells| run_case(exe, &dir, cells_per_a, cells));
     let _ = std::fs::remove_dir_all(&dir);
     result
 }
 
-fn write_case(dir: &Path, c: usize, t_end: f64, write_interval: f64) -> Result<usize, String> {
+fn write_case(
+    dir: &Path,
+    c: usize,
+    t_end: f64,
+    write_interval: f64,
+    max_co: f64,
+) -> Result<usize, String> {
     let h = DAM_A / c as f64;
     let (nx, ny) = (8 * c, (2.5 * c as f64).round() as usize);
     let (lx, ly) = (nx as f64 * h, ny as f64 * h);
@@ -105,8 +113,8 @@ fn write_case(dir: &Path, c: usize, t_end: f64, write_interval: f64) -> Result<u
                  endTime {t_end};\ndeltaT 1e-4;\nwriteControl adjustable;\n\
                  writeInterval {write_interval};\npurgeWrite 0;\nwriteFormat ascii;\n\
                  writePrecision 8;\nwriteCompression off;\ntimeFormat general;\n\
-                 timePrecision 8;\nrunTimeModifiable no;\nadjustTimeStep yes;\nmaxCo 1;\n\
-                 maxAlphaCo 1;\nmaxDeltaT 1;\n"
+                 timePrecision 8;\nrunTimeModifiable no;\nadjustTimeStep yes;\nmaxCo {max_co};\n\
+                 maxAlphaCo {max_co};\nmaxDeltaT 1;\n"
             ),
         ),
     );
