@@ -9,8 +9,12 @@
 //!   √5 |ln e|/√(π² + ln² e) approximation. Because the total normal force is clipped at
 //!   zero (no attraction), the contact ends when the force vanishes, and α is solved
 //!   for that ("noattr" column of `refdata/dem_damping_vs_restitution.csv`).
-//! - **Linear dashpot** for the linear spring: F_d = −2ζ √(m* k) v_n,
-//!   ζ = −ln e / √(π² + ln² e) (exact for the unclipped linear oscillator).
+//! - **Linear dashpot** for the linear spring: F_d = −2ζ √(m* k) v_n. The textbook
+//!   ζ = −ln e / √(π² + ln² e) ([`linear_zeta`]) is exact only for the *unclipped*
+//!   oscillator; with the force clipped at zero the contact ends early and e comes out
+//!   higher (0.397 for a chosen 0.3, 0.632 for 0.6). As for Tsuji, ζ is therefore solved
+//!   for the clipped oscillator x″ = −x − 2ζ x′ ([`linear_restitution`],
+//!   [`linear_zeta_noattr`]), which is what the contact law uses.
 //!
 //! Units: α, ζ dimensionless; the force is in N.
 
@@ -57,7 +61,7 @@ impl DampingModel {
         Ok(match self {
             DampingModel::None => 0.0,
             DampingModel::Tsuji => tsuji_alpha(e),
-            DampingModel::LinearViscous => linear_zeta(e),
+            DampingModel::LinearViscous => linear_zeta_noattr(e),
         })
     }
 
@@ -84,10 +88,27 @@ pub fn linear_zeta(e: f64) -> f64 {
 /// force clipped at zero: the exit speed over the entry speed.
 pub fn tsuji_restitution(alpha: f64) -> f64 {
     // Force of the dimensionless oscillator (unclipped).
-    let acc = |x: f64, v: f64| {
+    clipped_restitution(|x: f64, v: f64| {
         let xp = x.max(0.0);
         -(xp * xp.sqrt()) - alpha * xp.sqrt().sqrt() * v
-    };
+    })
+}
+
+/// Restitution of the dimensionless linear spring–dashpot x″ = −x − 2ζ x′ (x(0) = 0,
+/// x′(0) = 1, time in units of √(m*/k)) with the force clipped at zero.
+pub fn linear_restitution(zeta: f64) -> f64 {
+    clipped_restitution(|x: f64, v: f64| -x.max(0.0) - 2.0 * zeta * v)
+}
+
+/// The ζ that gives restitution `e` ∈ (0, 1] with the force clipped at zero, by
+/// bisection on [`linear_restitution`] (monotone decreasing in ζ).
+pub fn linear_zeta_noattr(e: f64) -> f64 {
+    bisect_decreasing(e, linear_restitution)
+}
+
+/// Integrates x″ = acc(x, x′) from x = 0, x′ = 1 until the (unclipped) force turns
+/// non-negative while separating, or the overlap closes; returns the exit speed.
+fn clipped_restitution(acc: impl Fn(f64, f64) -> f64) -> f64 {
     let h = 5e-5;
     let (mut x, mut v) = (0.0f64, 1.0f64);
     let mut f_prev = acc(x, v);
@@ -122,17 +143,22 @@ pub fn tsuji_restitution(alpha: f64) -> f64 {
 /// The exact Tsuji α for restitution `e` ∈ (0, 1], by bisection on [`tsuji_restitution`]
 /// (monotone decreasing in α).
 pub fn tsuji_alpha(e: f64) -> f64 {
+    bisect_decreasing(e, tsuji_restitution)
+}
+
+/// The coefficient c ≥ 0 with `restitution(c)` = `e`, for a restitution decreasing in c.
+fn bisect_decreasing(e: f64, restitution: fn(f64) -> f64) -> f64 {
     if e >= 1.0 {
         return 0.0;
     }
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    while tsuji_restitution(hi) > e && hi < 1e3 {
+    while restitution(hi) > e && hi < 1e3 {
         lo = hi;
         hi *= 2.0;
     }
     for _ in 0..40 {
         let mid = 0.5 * (lo + hi);
-        if tsuji_restitution(mid) > e {
+        if restitution(mid) > e {
             lo = mid;
         } else {
             hi = mid;
