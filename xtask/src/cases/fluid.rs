@@ -829,9 +829,12 @@ fn dam_break(mode: Mode) -> Result<Outcome, String> {
             Metric::new(format!("{tag}-mean-dZ-shifted"), dz_shift, "1", src_front).reference(0.0);
         // Window 0.1 at the finest grid: the table's Z values are read on a 1/9 grid
         // (±0.056 per point), so 0.1 is about one reading step. The project's goal is
-        // 0.05; measured (dev profile): a/10 0.046, a/20 0.075, a/40 0.085 — the
-        // grid-converged front runs ahead of the experiment for 1 < T < 2 even with the
-        // shift, so the goal is missed at a/20 and a/40 (noted in the crate docs).
+        // 0.05; measured: a/10 0.046, a/20 0.075, a/40 0.085 — the finer the grid, the
+        // further the front runs ahead of the experiment, so the goal is missed at a/20
+        // and a/40. interFoam on the same case (`cargo xtask bench fluid/interfoam`)
+        // gives 0.053, 0.051, 0.049 at its tutorial Courant number 1 but 0.061 and 0.070
+        // at a/10 and a/20 at sluice's 0.3: most of its lead is the damping of its
+        // larger steps. The geometric scheme gives the same figures as this one.
         metrics.push(if idx == finest { m.upper(0.1) } else { m });
         metrics.push(Metric::info(
             format!("{tag}-mean-dH-raw"),
