@@ -174,7 +174,10 @@ fn a_drop_carries_its_laplace_pressure_when_the_scene_has_surface_tension() {
     let r = rows.last().unwrap();
     let jump = r[1] - r[3];
     // CSF curvature is within ~1 % in the mean at R/h = 8 (vof tests); 3 % here.
-    assert!((jump - 14.0).abs() < 0.03 * 14.0, "Laplace jump {jump} Pa vs 14 Pa");
+    assert!(
+        (jump - 14.0).abs() < 0.03 * 14.0,
+        "Laplace jump {jump} Pa vs 14 Pa"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
