@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 
 use sluice_mesh::{Boundaries, CellField, Grid};
-use sluice_vof::surface_tension::CsfCurvature;
+use sluice_vof::surface_tension::{CsfCurvature, HeightCurvature};
 use sluice_vof::{
     CurvatureMethod, FlowParams, Fluid, Forcing, GeometricParams, Mixture, SolveParams,
     SurfaceTension, TwoPhaseModel, capillary_dt,
@@ -206,6 +206,72 @@ fn csf_curvature_of_a_sphere() {
     println!("sphere observed order (rms) {:.2}", order(&rms));
 }
 
+/// Height functions (Popinet 2009): the circle of `csf_curvature_of_a_circle` at
+/// R/h = 8, 16, 32.
+///
+/// Measured (relative to 1/R, interface cells): RMS 8.5e-3, 2.0e-3, 4.9e-4; max
+/// 1.8e-2, 3.2e-3, 7.5e-4; observed order 2.1 (RMS), 2.3 (max); every cell from the
+/// dominant axis (no fallback). The heights are second-order accurate and the centred
+/// second difference keeps that order (Cummins, Francois & Kothe 2005 report ≈ 2 for
+/// 7-cell columns), so the asserted bound is order ≥ 1.5 in the max norm, with the
+/// figures as regression guards.
+#[test]
+fn height_function_curvature_of_a_circle() {
+    let (r, c) = (0.25, [0.5 + 0.013, 0.5 - 0.021]);
+    let (mut rms, mut max) = (Vec::new(), Vec::new());
+    for n in [32, 64, 128] {
+        let g = Grid::from_extent([0.0; 3], [1.0, 1.0 / n as f64, 1.0], [n, 1, n]).unwrap();
+        let gamma = disc_fractions(&g, c, r);
+        let mut hf = HeightCurvature::new(&g);
+        let kappa = hf.compute(&gamma, &Boundaries::walls(&g), 0.0).unwrap();
+        let [e2, emax, mean] = curvature_errors(&gamma, kappa, 1.0 / r);
+        let rh = r * n as f64;
+        let stats = hf.stats();
+        println!("HF circle R/h = {rh}: rms {e2:.3e}, max {emax:.3e}, mean {mean:.3e}, {stats:?}");
+        assert_eq!(stats.dominant_axis, stats.interface_cells, "R/h = {rh}");
+        assert!(
+            emax < 0.025 * (8.0 / rh),
+            "max error {emax:e} at R/h = {rh}"
+        );
+        rms.push((rh, e2));
+        max.push((rh, emax));
+    }
+    let (o2, omax) = (order(&rms), order(&max));
+    println!("HF observed order: rms {o2:.2}, max {omax:.2}");
+    assert!(omax >= 1.5 && o2 >= 1.5, "orders {o2}, {omax}");
+}
+
+/// Height functions on the sphere of `csf_curvature_of_a_sphere` at R/h = 8 and 16
+/// (fractions by a 128² rule: at 12² the quadrature noise of γ, ≈ 1e-3, already gives
+/// 20–50 % errors in single cells through the second difference).
+///
+/// Measured (relative to 2/R): R/h = 8: RMS 6.6e-3, max 3.0e-2, mean +2.9e-3; R/h = 16:
+/// RMS 2.6e-3, max 2.1e-2, mean +4.6e-4. 11 % (8) and 1.2 % (16) of the interface cells
+/// — small-γ corner cells where a neighbouring column misses the sphere — have no
+/// consistent heights on any axis and take their neighbours' mean.
+#[test]
+fn height_function_curvature_of_a_sphere() {
+    let (r, c) = (0.25, [0.5 + 0.013, 0.5 - 0.021, 0.5 + 0.007]);
+    for n in [32, 64] {
+        let g = Grid::from_extent([0.0; 3], [1.0; 3], [n; 3]).unwrap();
+        let gamma = sphere_fractions(&g, c, r, 128);
+        let mut hf = HeightCurvature::new(&g);
+        let kappa = hf.compute(&gamma, &Boundaries::walls(&g), 0.0).unwrap();
+        let [e2, emax, mean] = curvature_errors(&gamma, kappa, 2.0 / r);
+        let rh = r * n as f64;
+        let stats = hf.stats();
+        println!("HF sphere R/h = {rh}: rms {e2:.3e}, max {emax:.3e}, mean {mean:.3e}, {stats:?}");
+        assert!(e2 < 0.01, "RMS curvature error {e2:e} at R/h = {rh}");
+        assert!(emax < 0.05, "max curvature error {emax:e} at R/h = {rh}");
+        assert!(
+            mean.abs() < 0.005,
+            "mean curvature error {mean:e} at R/h = {rh}"
+        );
+        assert_eq!(stats.csf_fallback, 0);
+        assert!(stats.dominant_axis as f64 > 0.85 * stats.interface_cells as f64);
+    }
+}
+
 /// Basilisk's spurious-currents drop (Popinet 2009): D = 0.8 in the unit square, ρ = 1
 /// in both phases, σ = 1, La = σρD/μ² = 12 000, here 32² cells (D/h = 25.6), walls.
 fn drop_model(curvature: CurvatureMethod, n: usize) -> (TwoPhaseModel, Grid, f64) {
@@ -314,6 +380,35 @@ fn static_drop_csf_laplace_jump() {
     );
     assert!((dp * r - 1.0).abs() < 0.03, "Δp R/σ = {}", dp * r);
     assert!(max_speed / scale < 0.05, "spurious speed {max_speed:e}");
+}
+
+/// Height functions + balanced force, the drop of `static_drop_csf_laplace_jump` over
+/// 50 steps: measured largest speed 4.6e-4 √(σ/ρD) (CSF: 3.5e-2), 3.4e-4 at step 50;
+/// Laplace jump +0.32 % after 1 and 10 steps, +0.30 % after 50. The speed is not yet
+/// the 1e-8 of Basilisk's end of run: the currents decay as the drop relaxes to its
+/// discrete equilibrium over the viscous time D²/μ ≈ 36 000 steps (see the xtask case);
+/// asserted: speed below 1e-3 (CSF's figure / 35) and the jump within 1 %.
+#[test]
+fn static_drop_height_function() {
+    let (mut m, g, r) = drop_model(CurvatureMethod::HeightFunction, 32);
+    let scale = (1.0_f64 / 0.8).sqrt();
+    let mut max_speed: f64 = 0.0;
+    for step in 0..50 {
+        let dt = m.max_dt().min();
+        let speed = m.step(dt, &Forcing::default()).unwrap().flow.max_speed / scale;
+        max_speed = max_speed.max(speed);
+        if step == 0 || step == 9 || step == 49 {
+            let dp = laplace_jump(&m, &g, r);
+            println!(
+                "HF step {}: speed {speed:.3e} √(σ/ρD), Δp R/σ − 1 = {:.3e}",
+                step + 1,
+                dp * r - 1.0
+            );
+            assert!((dp * r - 1.0).abs() < 0.01, "Δp R/σ = {}", dp * r);
+        }
+    }
+    println!("HF: max speed {max_speed:.3e} √(σ/ρD)");
+    assert!(max_speed < 1e-3, "spurious speed {max_speed:e}");
 }
 
 /// σ = 0 (set explicitly) gives bit for bit the results of a model never given surface

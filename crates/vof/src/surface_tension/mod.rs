@@ -14,11 +14,17 @@
 //! stays at rest to the solver tolerance and `p_in − p_out = σκ`. With an estimated
 //! curvature the residual ("spurious") currents are set by the curvature error alone.
 //!
-//! The curvature is CSF's, equation (8), from a smoothed γ ([`curvature`]). The explicit
-//! treatment limits the step by the capillary-wave condition [`capillary_dt`].
+//! The curvature is CSF's, equation (8), from a smoothed γ ([`curvature`]), or the
+//! height functions of Popinet (2009, J. Comput. Phys. 228:5838) ([`height`],
+//! [`CurvatureMethod::HeightFunction`]). With height functions the face curvature is
+//! averaged over the interface cells only (Basilisk's `tension.h`): `κ_f` is the mean of
+//! the two cells where both are interface cells (`0 < γ < 1`), the one interface cell's
+//! `κ` where only one is. The explicit treatment limits the step by the capillary-wave
+//! condition [`capillary_dt`].
 //! `σ = 0` switches the force off and costs nothing.
 
 pub mod curvature;
+pub mod height;
 
 use sluice_mesh::{
     Axis, Bc, Boundaries, CellField, FaceLocation, Field, Grid, PatchKind, Side, StaggeredVector,
@@ -26,6 +32,7 @@ use sluice_mesh::{
 };
 
 pub use curvature::CsfCurvature;
+pub use height::{HeightCurvature, HeightStats};
 
 use crate::{FlowError, Mixture};
 
@@ -42,6 +49,13 @@ pub enum CurvatureMethod {
     /// device of Francois et al. (2006, § 4.1) that separates the balance of the force
     /// from the accuracy of the curvature.
     Prescribed(f64),
+    /// Height functions (Popinet 2009, J. Comput. Phys. 228:5838, § 3): in each interface
+    /// cell, γ summed over 7-cell columns (extended to 11 where not consistent) along the
+    /// axis of the largest normal component, `κ = −H''/(1 + H'²)^{3/2}` (2-D) or the
+    /// mean-curvature formula (3-D) from centred differences of the 3 (3×3) heights;
+    /// where no axis gives consistent heights, the cell's CSF value (4 passes). See
+    /// [`HeightCurvature`].
+    HeightFunction,
 }
 
 impl Default for CurvatureMethod {
@@ -122,6 +136,7 @@ pub fn capillary_dt(mixture: &Mixture, coefficient: f64, h: f64) -> f64 {
 pub struct SurfaceForce {
     params: SurfaceTension,
     csf: CsfCurvature,
+    heights: Option<HeightCurvature>,
     gamma: CellField,
     kappa: CellField,
     force: StaggeredVector,
@@ -138,6 +153,8 @@ impl SurfaceForce {
         Ok(SurfaceForce {
             params,
             csf: CsfCurvature::new(grid),
+            heights: (params.curvature == CurvatureMethod::HeightFunction)
+                .then(|| HeightCurvature::new(grid)),
             gamma: CellField::zeros(grid),
             kappa: CellField::zeros(grid),
             force: StaggeredVector::zeros(grid),
@@ -168,12 +185,20 @@ impl SurfaceForce {
                 self.kappa.copy_from(k)?;
             }
             CurvatureMethod::Prescribed(k) => self.kappa.fill(k),
+            CurvatureMethod::HeightFunction => {
+                let hf = self
+                    .heights
+                    .get_or_insert_with(|| HeightCurvature::new(gamma.grid()));
+                let k = hf.compute(&self.gamma, boundaries, time)?;
+                self.kappa.copy_from(k)?;
+            }
         }
         fill_ghosts(&mut self.kappa, boundaries, time, zero_gradient)?;
         let sigma = self.params.coefficient;
-        force_axis(&self.gamma, &self.kappa, sigma, &mut self.force.x);
-        force_axis(&self.gamma, &self.kappa, sigma, &mut self.force.y);
-        force_axis(&self.gamma, &self.kappa, sigma, &mut self.force.z);
+        let only = self.params.curvature == CurvatureMethod::HeightFunction;
+        force_axis(&self.gamma, &self.kappa, sigma, only, &mut self.force.x);
+        force_axis(&self.gamma, &self.kappa, sigma, only, &mut self.force.y);
+        force_axis(&self.gamma, &self.kappa, sigma, only, &mut self.force.z);
         Ok(&self.force)
     }
 
@@ -183,17 +208,26 @@ impl SurfaceForce {
         &self.kappa
     }
 
+    /// How the height-function curvature of the last [`SurfaceForce::compute`] was
+    /// obtained (`None` for the other methods).
+    pub fn height_stats(&self) -> Option<HeightStats> {
+        self.heights.as_ref().map(HeightCurvature::stats)
+    }
+
     /// The face force of the last [`SurfaceForce::compute`] (N m⁻³).
     pub fn force(&self) -> &StaggeredVector {
         &self.force
     }
 }
 
-/// `σ (κ_{c−e} + κ_c)/2 (γ_c − γ_{c−e})/h` on the faces normal to `L::AXIS`.
+/// `σ κ_f (γ_c − γ_{c−e})/h` on the faces normal to `L::AXIS`, `κ_f = (κ_{c−e} + κ_c)/2`,
+/// or with `interface_only` the mean over those of the two cells that are interface
+/// cells (both cells' mean where neither is).
 fn force_axis<L: FaceLocation>(
     gamma: &CellField,
     kappa: &CellField,
     sigma: f64,
+    interface_only: bool,
     out: &mut Field<L>,
 ) {
     let axis: Axis = L::AXIS;
@@ -206,11 +240,20 @@ fn force_axis<L: FaceLocation>(
     out.par_set_interior(|[i, j, k]| {
         let mut lo = [i, j, k];
         lo[a] -= 1;
-        let dg = gamma.get(i, j, k) - gamma.get(lo[0], lo[1], lo[2]);
+        let (g_hi, g_lo) = (gamma.get(i, j, k), gamma.get(lo[0], lo[1], lo[2]));
+        let dg = g_hi - g_lo;
         if dg == 0.0 {
             return 0.0;
         }
-        let kf = 0.5 * (kappa.get(i, j, k) + kappa.get(lo[0], lo[1], lo[2]));
+        let (k_hi, k_lo) = (kappa.get(i, j, k), kappa.get(lo[0], lo[1], lo[2]));
+        let kf = match (
+            interface_only && height::is_interface(g_hi),
+            interface_only && height::is_interface(g_lo),
+        ) {
+            (true, false) => k_hi,
+            (false, true) => k_lo,
+            _ => 0.5 * (k_hi + k_lo),
+        };
         sigma * kf * dg * inv_h
     });
 }
