@@ -14,8 +14,9 @@ use sluice_io::output::{CsvSeries, FieldData, OutputError, VtkSeries};
 use sluice_io::scene::{Curvature, FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
 use sluice_mesh::{Axis, CellField, Grid, Vec3};
 use sluice_vof::{
-    AlgebraicParams, FlowError, FlowParams, Fluid, Forcing, GeometricParams, Mixture, NormalMethod,
-    PreconditionerKind, SolveError, SolveParams, SurfaceTension, TimeStepControl, TwoPhaseModel,
+    AlgebraicParams, CurvatureMethod, FlowError, FlowParams, Fluid, Forcing, GeometricParams,
+    Mixture, NormalMethod, PreconditionerKind, SolveError, SolveParams, SurfaceTension,
+    TimeStepControl, TwoPhaseModel,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -125,11 +126,10 @@ impl FlowSimulation {
         let surface_tension = match (sigma > 0.0, scene.numerics.curvature) {
             (false, _) => None,
             (true, Curvature::Csf) => Some(SurfaceTension::csf(sigma)),
-            (true, Curvature::HeightFunction) => {
-                return Err(RunError::Unsupported(format!(
-                    "{origin}: numerics.curvature: HeightFunction is not available in this release; expected Csf"
-                )));
-            }
+            (true, Curvature::HeightFunction) => Some(SurfaceTension {
+                coefficient: sigma,
+                curvature: CurvatureMethod::HeightFunction,
+            }),
         };
         let numerics = &scene.numerics;
         let preconditioner = match numerics.pressure.preconditioner {

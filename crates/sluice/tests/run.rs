@@ -153,32 +153,37 @@ fn the_geometric_scheme_runs_a_collapsing_column_and_keeps_its_volume() {
 
 #[test]
 fn a_drop_carries_its_laplace_pressure_when_the_scene_has_surface_tension() {
-    let dir = scene_dir("drop");
     // A 2-D drop (a cylinder) of radius 5 mm, R/h = 8, σ = 0.07 N/m, no gravity:
-    // inside it the pressure exceeds the outside by σ/R = 14 Pa (Laplace).
-    let text = r#"(domain: (size: (0.02, 0.000625, 0.02), cells: (32, 1, 32)),
-        fluids: (liquid: (density: 998.2, viscosity: 1e-3), gas: (density: 1.2, viscosity: 1.85e-5),
-                 surface_tension: 0.07),
-        liquid_regions: [Sphere(centre: (0.01, 0.0003125, 0.01), radius: 0.005)],
-        numerics: (gravity: (0.0, 0.0, 0.0), max_dt: 1e-4),
-        output: (directory: "out", interval: 0.001,
-                 probes: [(name: "centre", point: (0.01, 0.0003125, 0.01)),
-                          (name: "corner", point: (0.0005, 0.0003125, 0.0005))]),
-        end_time: 0.002)"#;
-    let mut sim = FlowSimulation::new(load(&dir, text), "scene.ron").unwrap();
-    assert!(sim.model().surface_tension().is_active());
-    let mut last = None;
-    sim.run(|p| last = Some(*p)).unwrap();
-    assert!(last.unwrap().volume_drift.abs() < 1e-12);
-    let (_, rows) = read_csv(dir.join("out/probes.csv")).unwrap();
-    let r = rows.last().unwrap();
-    let jump = r[1] - r[3];
-    // CSF curvature is within ~1 % in the mean at R/h = 8 (vof tests); 3 % here.
-    assert!(
-        (jump - 14.0).abs() < 0.03 * 14.0,
-        "Laplace jump {jump} Pa vs 14 Pa"
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
+    // inside it the pressure exceeds the outside by σ/R = 14 Pa (Laplace). CSF
+    // curvature is within ~1 % in the mean at R/h = 8 (vof tests), height functions to
+    // a few 1e-3: windows 3 % and 1 %.
+    for (curvature, tolerance) in [("Csf", 0.03), ("HeightFunction", 0.01)] {
+        let dir = scene_dir(&format!("drop-{curvature}"));
+        let text = format!(
+            r#"(domain: (size: (0.02, 0.000625, 0.02), cells: (32, 1, 32)),
+            fluids: (liquid: (density: 998.2, viscosity: 1e-3), gas: (density: 1.2, viscosity: 1.85e-5),
+                     surface_tension: 0.07),
+            liquid_regions: [Sphere(centre: (0.01, 0.0003125, 0.01), radius: 0.005)],
+            numerics: (gravity: (0.0, 0.0, 0.0), max_dt: 1e-4, curvature: {curvature}),
+            output: (directory: "out", interval: 0.001,
+                     probes: [(name: "centre", point: (0.01, 0.0003125, 0.01)),
+                              (name: "corner", point: (0.0005, 0.0003125, 0.0005))]),
+            end_time: 0.002)"#
+        );
+        let mut sim = FlowSimulation::new(load(&dir, &text), "scene.ron").unwrap();
+        assert!(sim.model().surface_tension().is_active());
+        let mut last = None;
+        sim.run(|p| last = Some(*p)).unwrap();
+        assert!(last.unwrap().volume_drift.abs() < 1e-12);
+        let (_, rows) = read_csv(dir.join("out/probes.csv")).unwrap();
+        let r = rows.last().unwrap();
+        let jump = r[1] - r[3];
+        assert!(
+            (jump - 14.0).abs() < tolerance * 14.0,
+            "{curvature}: Laplace jump {jump} Pa vs 14 Pa"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
 
 #[test]
