@@ -57,6 +57,7 @@ pub fn all_benches() -> Vec<BenchCase> {
     b.extend(crate::cases::mesh_bench::benches());
     b.extend(crate::cases::dem_bench::benches());
     b.extend(crate::cases::fluid_bench::benches());
+    b.extend(crate::cases::interface_bench::benches());
     b
 }
 

@@ -66,13 +66,13 @@ fn iso_advector(reconstruction: &str) -> Vec<(f64, f64)> {
 }
 
 /// A unit square in x–z with `n × n` cells (y flat).
-fn grid(n: usize) -> Result<Grid, String> {
+pub(crate) fn grid(n: usize) -> Result<Grid, String> {
     Grid::from_extent([0.0; 3], [1.0, 1.0 / n as f64, 1.0], [n, 1, n]).map_err(|e| e.to_string())
 }
 
 /// Face flux from a stream function at the cell corners, `φ_x = Δ_z ψ/h`,
 /// `φ_z = −Δ_x ψ/h`: the discrete divergence telescopes to zero in every cell.
-fn stream_flux(g: &Grid, psi: impl Fn(f64, f64) -> f64 + Sync) -> StaggeredVector {
+pub(crate) fn stream_flux(g: &Grid, psi: impl Fn(f64, f64) -> f64 + Sync) -> StaggeredVector {
     let h = g.h(Axis::X);
     let mut f = StaggeredVector::zeros(g);
     f.x.par_set_interior(|[i, _, k]| {
@@ -108,7 +108,7 @@ fn fractions(g: &Grid, intervals: impl Fn(f64) -> Vec<(f64, f64)> + Sync) -> Cel
     f
 }
 
-fn disc(g: &Grid, c: [f64; 2], r: f64) -> CellField {
+pub(crate) fn disc(g: &Grid, c: [f64; 2], r: f64) -> CellField {
     fractions(g, |x| {
         let d = r * r - (x - c[0]).powi(2);
         if d > 0.0 {
@@ -138,9 +138,9 @@ fn slotted_disc(g: &Grid) -> CellField {
 }
 
 /// What a run reports.
-struct RunResult {
+pub(crate) struct RunResult {
     /// E1 = Σ|γ − γ_exact| h² (the exact final state is the initial one).
-    e1: f64,
+    pub e1: f64,
     /// |V_end − V_0 − inflow|/V_0, the inflow the scheme reported through the sides.
     volume_error: f64,
     /// The liquid volume that left through the sides, relative to V_0.
@@ -148,13 +148,13 @@ struct RunResult {
     /// max(−min γ, max γ − 1, 0) over all steps.
     overshoot: f64,
     steps: usize,
-    seconds: f64,
+    pub seconds: f64,
 }
 
 /// Advances `gamma0` with `scheme` to `t_end` with the face flux `base × scale(t)`
 /// (the scale at mid-step), steps of equal length at most `dt_max`.
 #[allow(clippy::too_many_arguments)]
-fn run(
+pub(crate) fn run(
     scheme: &mut dyn InterfaceScheme,
     gamma0: &CellField,
     boundaries: &Boundaries,
@@ -207,7 +207,7 @@ fn run(
 
 /// The largest step with OpenFOAM's Courant number `½ Σ_f |φ_f| A_f Δt / V ≤ co` (the
 /// refdata's `maxAlphaCo`), and within both schemes' own limits.
-fn step_limit(base: &StaggeredVector, co: f64, schemes: &[&dyn InterfaceScheme]) -> f64 {
+pub(crate) fn step_limit(base: &StaggeredVector, co: f64, schemes: &[&dyn InterfaceScheme]) -> f64 {
     let g = base.grid();
     let h = g.h(Axis::X);
     let mut rate: f64 = 0.0;
@@ -226,7 +226,7 @@ fn step_limit(base: &StaggeredVector, co: f64, schemes: &[&dyn InterfaceScheme])
     dt
 }
 
-fn schemes(g: &Grid) -> Result<[Box<dyn InterfaceScheme>; 2], String> {
+pub(crate) fn schemes(g: &Grid) -> Result<[Box<dyn InterfaceScheme>; 2], String> {
     let geo = GeometricScheme::new(
         g,
         GeometricParams {

@@ -34,8 +34,8 @@ pub fn cases() -> Vec<Case> {
     }]
 }
 
-const D: f64 = 0.8;
-const LAPLACE: f64 = 12_000.0;
+pub(crate) const D: f64 = 0.8;
+pub(crate) const LAPLACE: f64 = 12_000.0;
 
 /// Basilisk's reference log: level 5 (D/h = 25.6), La = 12 000, HF + balanced force.
 const BASILISK_LEVEL5: f64 = 4.17099e-14;
@@ -70,18 +70,18 @@ fn drop_fractions(g: &Grid, c: f64, r: f64, q: usize) -> CellField {
     f
 }
 
-struct DropRun {
-    max_speed_end: f64,
+pub(crate) struct DropRun {
+    pub max_speed_end: f64,
     max_speed: f64,
     jump_first: f64,
     jump_end: f64,
     steps: usize,
     time: f64,
-    seconds: f64,
+    pub seconds: f64,
     /// (t, largest |u|) per step, in √(ρD³/σ) and √(σ/ρD).
     history: Vec<(f64, f64)>,
     /// The error that stopped the run, or the speed bound it crossed.
-    failure: Option<String>,
+    pub failure: Option<String>,
 }
 
 /// A speed above this (√(σ/ρD)) counts as a blown-up run in the stability sweep.
@@ -90,7 +90,7 @@ const BLOW_UP: f64 = 10.0;
 /// The drop on `n` cells per side (3-D with `three_d`) at Laplace number `laplace`,
 /// run to `t_end`; a step error or a speed above [`BLOW_UP`] ends the run with
 /// `failure` set.
-fn run(
+pub(crate) fn run(
     n: usize,
     three_d: bool,
     curvature: CurvatureMethod,

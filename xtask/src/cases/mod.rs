@@ -5,6 +5,7 @@ pub mod dem_bench;
 pub mod fluid;
 pub mod fluid_bench;
 pub mod interface;
+pub mod interface_bench;
 pub mod interface_drop;
 pub mod interfoam;
 pub mod mesh;
@@ -14,7 +15,8 @@ use crate::bench::Throughput;
 use crate::registry::{Chart, Series};
 
 /// Charts of the benchmark figures: throughput against problem size, one series per
-/// benchmark and thread count.
+/// benchmark and thread count; figures whose unit ends in "against wall time" (an
+/// error at the wall time of its run) are charted error against time.
 pub fn bench_charts(figures: &[Throughput]) -> Vec<Chart> {
     let mut by_unit: std::collections::BTreeMap<String, Vec<&Throughput>> = Default::default();
     for f in figures {
@@ -23,19 +25,49 @@ pub fn bench_charts(figures: &[Throughput]) -> Vec<Chart> {
     by_unit
         .into_iter()
         .map(|(unit, figs)| {
+            // Accuracy-against-cost figures carry their run's wall time as the size, and
+            // are grouped by method (the first word of the figure after the benchmark's
+            // name), not by benchmark.
+            let against_time = unit.ends_with("against wall time");
             let mut series: std::collections::BTreeMap<String, Vec<(f64, f64)>> =
                 Default::default();
             for f in figs {
-                let kernel = f.name.split(' ').next().unwrap_or(&f.name).to_string();
+                let name = if against_time {
+                    f.name.split_once(": ").map_or(f.name.as_str(), |p| p.1)
+                } else {
+                    f.name.as_str()
+                };
+                let kernel = name.split(' ').next().unwrap_or(name).to_string();
                 series
                     .entry(format!("{kernel} ({} thr)", f.threads))
                     .or_default()
                     .push((f.size, f.value));
             }
+            let mut stem = String::new();
+            for c in unit.chars() {
+                if c.is_ascii_alphanumeric() {
+                    stem.push(c);
+                } else if !stem.ends_with('_') {
+                    stem.push('_');
+                }
+            }
+            let stem = stem.trim_end_matches('_').to_string();
             Chart {
-                name: format!("throughput-{}", unit.replace(['/', ' '], "_")),
-                title: format!("throughput ({unit})"),
-                x_label: "problem size [items]".into(),
+                name: if against_time {
+                    format!("accuracy-{stem}")
+                } else {
+                    format!("throughput-{stem}")
+                },
+                title: if against_time {
+                    unit.clone()
+                } else {
+                    format!("throughput ({unit})")
+                },
+                x_label: if against_time {
+                    "wall time [s]".into()
+                } else {
+                    "problem size [items]".into()
+                },
                 y_label: unit.clone(),
                 log: true,
                 series: series
