@@ -113,18 +113,22 @@ impl Limiter {
             {
                 let av = [View::new(&anti.x), View::new(&anti.y), View::new(&anti.z)];
                 let (l, gmax, gmin) = (&self.low, &self.gmax, &self.gmin);
-                let sums = |c: [isize; 3]| {
-                    let (mut p_in, mut p_out) = (0.0, 0.0);
+                // The antidiffusive inflow (`into`) or outflow of cell `c`.
+                let sum = |c: [isize; 3], into: bool| {
+                    let mut p = 0.0;
                     for a in 0..3 {
                         if !active[a] {
                             continue;
                         }
                         let lo = av[a].at(c);
                         let hi = av[a].at(shift(c, a, 1));
-                        p_in += dt * (lo.max(0.0) + (-hi).max(0.0)) / h[a];
-                        p_out += dt * ((-lo).max(0.0) + hi.max(0.0)) / h[a];
+                        p += if into {
+                            dt * (lo.max(0.0) + (-hi).max(0.0)) / h[a]
+                        } else {
+                            dt * ((-lo).max(0.0) + hi.max(0.0)) / h[a]
+                        };
                     }
-                    (p_in, p_out)
+                    p
                 };
                 let ratio = |q: f64, p: f64| {
                     if p > 0.0 {
@@ -135,11 +139,11 @@ impl Limiter {
                 };
                 self.rplus.par_set_interior(|c| {
                     let q = eps(e1, c) * (gmax.get(c[0], c[1], c[2]) - l.get(c[0], c[1], c[2]));
-                    ratio(q, sums(c).0)
+                    ratio(q, sum(c, true))
                 });
                 self.rminus.par_set_interior(|c| {
                     let q = eps(e1, c) * (l.get(c[0], c[1], c[2]) - gmin.get(c[0], c[1], c[2]));
-                    ratio(q, sums(c).1)
+                    ratio(q, sum(c, false))
                 });
             }
             fill_ghosts(&mut self.rplus, b, t, neumann)?;
