@@ -27,7 +27,7 @@ pub mod limiter;
 pub use algebraic::{AlgebraicParams, AlgebraicScheme};
 pub use geometric::{GeometricParams, GeometricScheme, NormalMethod};
 
-use sluice_mesh::{Boundaries, CellField, PatchKind, StaggeredVector};
+use sluice_mesh::{Boundaries, CellField, FaceLocation, Field, PatchKind, StaggeredVector};
 
 use crate::timestep::DtLimit;
 use crate::{FlowError, VoidFraction};
@@ -106,5 +106,56 @@ pub fn liquid_volume(gamma: &CellField, eps: Option<&CellField>) -> f64 {
     match eps {
         Some(e) => gamma.par_sum(|[i, j, k], g| g * e.get(i, j, k)) * v,
         None => gamma.par_sum(|_, g| g) * v,
+    }
+}
+
+/// `Δt Σ_b (−F n_out) A` over the boundary faces of the liquid volume flux `flux`: the
+/// liquid volume that entered during a step (m³). Periodic axes carry none.
+pub(crate) fn boundary_inflow(flux: &StaggeredVector, boundaries: &Boundaries, dt: f64) -> f64 {
+    inflow_axis(&flux.x, boundaries, dt)
+        + inflow_axis(&flux.y, boundaries, dt)
+        + inflow_axis(&flux.z, boundaries, dt)
+}
+
+fn inflow_axis<L: FaceLocation>(field: &Field<L>, boundaries: &Boundaries, dt: f64) -> f64 {
+    let axis = L::AXIS;
+    let grid = field.grid();
+    if !grid.is_active(axis) || boundaries.is_periodic_axis(axis) {
+        return 0.0;
+    }
+    let area = grid.face_area(axis);
+    let n = grid.n(axis) as isize;
+    let a = axis.index();
+    let mut total = 0.0;
+    field.for_each_interior(|f, v| {
+        if f[a] == 0 {
+            total += v * area * dt;
+        } else if f[a] == n {
+            total -= v * area * dt;
+        }
+    });
+    total
+}
+
+/// The extremes of γ after a step, or its first non-finite sample as an error naming
+/// the field, the cell and the step.
+pub(crate) fn check_finite(gamma: &CellField, step: u64) -> Result<(f64, f64), FlowError> {
+    let mut found = None;
+    let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+    gamma.for_each_interior(|ijk, v| {
+        if found.is_none() && !v.is_finite() {
+            found = Some((ijk, v));
+        }
+        min = min.min(v);
+        max = max.max(v);
+    });
+    match found {
+        Some((sample, value)) => Err(FlowError::NonFinite {
+            field: "liquid fraction",
+            sample,
+            step,
+            value,
+        }),
+        None => Ok((min, max)),
     }
 }

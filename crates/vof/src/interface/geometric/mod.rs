@@ -39,12 +39,12 @@ pub mod plane;
 pub use normal::NormalMethod;
 
 use sluice_mesh::{
-    Axis, Boundaries, CellField, FaceLocation, Field, Grid, StaggeredVector, divergence,
-    fill_ghosts, liquid_fraction_bc,
+    Axis, CellField, FaceLocation, Field, Grid, StaggeredVector, divergence, fill_ghosts,
+    liquid_fraction_bc,
 };
 
 use super::limiter::neumann;
-use super::{InterfaceScheme, TransportInfo, TransportInput};
+use super::{InterfaceScheme, TransportInfo, TransportInput, boundary_inflow, check_finite};
 use crate::FlowError;
 use crate::momentum::{View, shift};
 use crate::timestep::DtLimit;
@@ -288,54 +288,5 @@ impl InterfaceScheme for GeometricScheme {
                 f64::INFINITY
             },
         }
-    }
-}
-
-/// `Δt Σ_b (−F n_out) A` over the boundary faces: the liquid volume that entered (m³).
-fn boundary_inflow(flux: &StaggeredVector, boundaries: &Boundaries, dt: f64) -> f64 {
-    inflow_axis(&flux.x, boundaries, dt)
-        + inflow_axis(&flux.y, boundaries, dt)
-        + inflow_axis(&flux.z, boundaries, dt)
-}
-
-fn inflow_axis<L: FaceLocation>(field: &Field<L>, boundaries: &Boundaries, dt: f64) -> f64 {
-    let axis = L::AXIS;
-    let grid = field.grid();
-    if !grid.is_active(axis) || boundaries.is_periodic_axis(axis) {
-        return 0.0;
-    }
-    let area = grid.face_area(axis);
-    let n = grid.n(axis) as isize;
-    let a = axis.index();
-    let mut total = 0.0;
-    field.for_each_interior(|f, v| {
-        if f[a] == 0 {
-            total += v * area * dt;
-        } else if f[a] == n {
-            total -= v * area * dt;
-        }
-    });
-    total
-}
-
-/// The extremes of γ, or the first non-finite sample as an error.
-fn check_finite(gamma: &CellField, step: u64) -> Result<(f64, f64), FlowError> {
-    let mut found = None;
-    let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
-    gamma.for_each_interior(|ijk, v| {
-        if found.is_none() && !v.is_finite() {
-            found = Some((ijk, v));
-        }
-        min = min.min(v);
-        max = max.max(v);
-    });
-    match found {
-        Some((sample, value)) => Err(FlowError::NonFinite {
-            field: "liquid fraction",
-            sample,
-            step,
-            value,
-        }),
-        None => Ok((min, max)),
     }
 }
