@@ -680,6 +680,33 @@ pub(crate) fn martin_moyce_front() -> Result<Vec<(f64, f64)>, String> {
 ///
 /// Front: [`floor_front`] on the floor row. Residual height: `Σ_k γ h` in the column at
 /// the left wall.
+/// The dam breaks' tank on grid `g`: no-slip walls with a pressure outlet on top, water
+/// (998.2 kg/m³, 1 mPa s) under air (1.2 kg/m³, 18.5 µPa s), gravity, CFL 0.3.
+pub(crate) fn dam_break_setup(g: &Grid) -> Result<(Boundaries, Mixture, FlowParams), String> {
+    let mut d: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::NoSlipWall);
+    d[Side::ZMax as usize] = PatchKind::PressureOutlet {
+        pressure: 0.0,
+        backflow_liquid_fraction: 0.0,
+    };
+    let b = Boundaries::new(g, d, Vec::new()).map_err(|e| e.to_string())?;
+    let mixture = Mixture {
+        liquid: Fluid {
+            density: 998.2,
+            viscosity: 1.0e-3,
+        },
+        gas: Fluid {
+            density: 1.2,
+            viscosity: 1.85e-5,
+        },
+    };
+    let params = FlowParams {
+        gravity: [0.0, 0.0, -9.81],
+        cfl: 0.3,
+        ..FlowParams::default()
+    };
+    Ok((b, mixture, params))
+}
+
 /// Which interface scheme a dam-break run uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Scheme {
@@ -700,27 +727,7 @@ pub(crate) fn run_dam_break(
     let g = Grid::from_extent([0.0; 3], [nx as f64 * h, 0.01, nz as f64 * h], [nx, 1, nz])
         .map_err(|e| e.to_string())?;
     let gamma = CellField::from_fn(&g, |x| if x.x < a && x.z < 2.0 * a { 1.0 } else { 0.0 });
-    let mut d: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::NoSlipWall);
-    d[Side::ZMax as usize] = PatchKind::PressureOutlet {
-        pressure: 0.0,
-        backflow_liquid_fraction: 0.0,
-    };
-    let b = Boundaries::new(&g, d, Vec::new()).map_err(|e| e.to_string())?;
-    let mixture = Mixture {
-        liquid: Fluid {
-            density: 998.2,
-            viscosity: 1.0e-3,
-        },
-        gas: Fluid {
-            density: 1.2,
-            viscosity: 1.85e-5,
-        },
-    };
-    let params = FlowParams {
-        gravity: [0.0, 0.0, -9.81],
-        cfl: 0.3,
-        ..FlowParams::default()
-    };
+    let (b, mixture, params) = dam_break_setup(&g)?;
     let mut m = match scheme {
         Scheme::Algebraic => {
             TwoPhaseModel::algebraic(&g, b, mixture, params, AlgebraicParams::default(), &gamma)

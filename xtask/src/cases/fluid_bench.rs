@@ -8,12 +8,10 @@
 
 use std::time::Instant;
 
-use sluice_mesh::{Boundaries, CellField, Grid, PatchKind, Side};
-use sluice_vof::{
-    AlgebraicParams, FlowParams, Fluid, Forcing, Mixture, TimeStepControl, TwoPhaseModel,
-};
+use sluice_mesh::{CellField, Grid};
+use sluice_vof::{AlgebraicParams, Forcing, TimeStepControl, TwoPhaseModel};
 
-use super::fluid::{Scheme, martin_moyce_front, mean_deviation, run_dam_break};
+use super::fluid::{Scheme, dam_break_setup, martin_moyce_front, mean_deviation, run_dam_break};
 use super::interfoam;
 use crate::bench::{BenchCase, BenchResult, Figure};
 
@@ -96,27 +94,7 @@ fn dam_break_3d_run(h: f64, steps: usize) -> Result<[Figure; 2], String> {
     let n = [0.2, 0.1, 0.3].map(|l: f64| (l / h).round() as usize);
     let g = Grid::from_extent([0.0; 3], [0.2, 0.1, 0.3], n).map_err(|e| e.to_string())?;
     let gamma = CellField::from_fn(&g, |x| if x.x < 0.05 && x.z < 0.1 { 1.0 } else { 0.0 });
-    let mut d: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::NoSlipWall);
-    d[Side::ZMax as usize] = PatchKind::PressureOutlet {
-        pressure: 0.0,
-        backflow_liquid_fraction: 0.0,
-    };
-    let b = Boundaries::new(&g, d, Vec::new()).map_err(|e| e.to_string())?;
-    let mixture = Mixture {
-        liquid: Fluid {
-            density: 998.2,
-            viscosity: 1.0e-3,
-        },
-        gas: Fluid {
-            density: 1.2,
-            viscosity: 1.85e-5,
-        },
-    };
-    let params = FlowParams {
-        gravity: [0.0, 0.0, -9.81],
-        cfl: 0.3,
-        ..FlowParams::default()
-    };
+    let (b, mixture, params) = dam_break_setup(&g)?;
     let mut m =
         TwoPhaseModel::algebraic(&g, b, mixture, params, AlgebraicParams::default(), &gamma)
             .map_err(|e| e.to_string())?;
