@@ -373,36 +373,45 @@ fn zalesak(mode: Mode) -> Result<Outcome, String> {
     })
 }
 
+/// The single vortex (T = 8, disc R = 0.15 at (0.5, 0.75), Courant 0.5) on `n × n`
+/// cells, run with each scheme of [`schemes`] in its order (geometric, algebraic).
+pub(crate) fn single_vortex_runs(n: usize) -> Result<Vec<(&'static str, RunResult)>, String> {
+    let period = 8.0;
+    let psi = |x: f64, z: f64| (PI * x).sin().powi(2) * (PI * z).sin().powi(2) / PI;
+    let g = grid(n)?;
+    let b = Boundaries::walls(&g);
+    let base = stream_flux(&g, psi);
+    let gamma0 = disc(&g, [0.5, 0.75], 0.15);
+    let mut ss = schemes(&g)?;
+    let dt = step_limit(&base, 0.5, &[ss[0].as_ref(), ss[1].as_ref()]);
+    let mut out = Vec::new();
+    for scheme in ss.iter_mut() {
+        let r = run(
+            scheme.as_mut(),
+            &gamma0,
+            &b,
+            &base,
+            |t| (PI * t / period).cos(),
+            period,
+            dt,
+        )?;
+        out.push((scheme.name(), r));
+    }
+    Ok(out)
+}
+
 fn single_vortex(mode: Mode) -> Result<Outcome, String> {
     let sizes: &[usize] = match mode {
         Mode::Quick => &[32, 64],
         Mode::Full => &[32, 64, 128],
     };
-    let period = 8.0;
-    let psi = |x: f64, z: f64| (PI * x).sin().powi(2) * (PI * z).sin().powi(2) / PI;
     let iso = iso_advector("isoAlpha");
     let rdf = iso_advector("plicRDF");
     let at = |v: &[(f64, f64)], n: usize| v.iter().find(|p| p.0 == n as f64).map(|p| p.1);
     let mut metrics = Vec::new();
     let mut series: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
     for &n in sizes {
-        let g = grid(n)?;
-        let b = Boundaries::walls(&g);
-        let base = stream_flux(&g, psi);
-        let gamma0 = disc(&g, [0.5, 0.75], 0.15);
-        let mut ss = schemes(&g)?;
-        let dt = step_limit(&base, 0.5, &[ss[0].as_ref(), ss[1].as_ref()]);
-        for (s, scheme) in ss.iter_mut().enumerate() {
-            let name = scheme.name();
-            let r = run(
-                scheme.as_mut(),
-                &gamma0,
-                &b,
-                &base,
-                |t| (PI * t / period).cos(),
-                period,
-                dt,
-            )?;
+        for (s, (name, r)) in single_vortex_runs(n)?.into_iter().enumerate() {
             let tag = format!("{name}-{n}");
             let source = format!(
                 "E1 = Σ|γ(T) − γ(0)|h², T = 8, Courant ½Σ|φ|Δt/V ≤ 0.5 ({} steps); {}",

@@ -6,12 +6,9 @@
 //! with CSF and height-function curvature (`interface/static-drop`'s set-up, La = 12,000,
 //! to 1 % of D²/μ).
 
-use std::f64::consts::PI;
-
-use sluice_mesh::Boundaries;
 use sluice_vof::CurvatureMethod;
 
-use super::interface::{disc, grid, run, schemes, step_limit, stream_flux};
+use super::interface::single_vortex_runs;
 use super::interface_drop::{D, LAPLACE};
 use crate::bench::{BenchCase, BenchResult, Figure};
 
@@ -39,27 +36,9 @@ pub fn benches() -> Vec<BenchCase> {
 
 fn vortex(quick: bool) -> BenchResult {
     let sizes: &[usize] = if quick { &[32, 64] } else { &[32, 64, 128] };
-    let period = 8.0;
-    let psi = |x: f64, z: f64| (PI * x).sin().powi(2) * (PI * z).sin().powi(2) / PI;
     let mut rows = Vec::new();
     for &n in sizes {
-        let g = grid(n)?;
-        let b = Boundaries::walls(&g);
-        let base = stream_flux(&g, psi);
-        let gamma0 = disc(&g, [0.5, 0.75], 0.15);
-        let mut ss = schemes(&g)?;
-        let dt = step_limit(&base, 0.5, &[ss[0].as_ref(), ss[1].as_ref()]);
-        for scheme in ss.iter_mut() {
-            let name = scheme.name();
-            let r = run(
-                scheme.as_mut(),
-                &gamma0,
-                &b,
-                &base,
-                |t| (PI * t / period).cos(),
-                period,
-                dt,
-            )?;
+        for (name, r) in single_vortex_runs(n)? {
             eprintln!("    {name} {n}²: E1 {:.3e} in {:.2} s", r.e1, r.seconds);
             rows.push(Figure {
                 name: format!("vortex-{name} {n}x{n}"),
