@@ -33,6 +33,7 @@ pub mod material;
 pub mod measure;
 pub mod neighbour;
 pub mod particles;
+mod remap;
 pub mod state_io;
 pub mod stl;
 pub mod timestep;

@@ -12,6 +12,7 @@
 //! positions of the skin test are kept in f32 with a bound on their rounding.
 
 use crate::Vec3;
+use crate::remap::{OldRows, set_bits};
 use rayon::prelude::*;
 
 /// A uniform grid of cells over the bounding box of the particles, filled by counting sort.
@@ -201,16 +202,8 @@ impl NeighbourList {
         let mut out = vec![Vec3::zeros(); self.partner.len()];
         for (c, cs) in self.springs.iter().enumerate() {
             let base = self.offsets[c * ROWS] as usize;
-            let mut next = cs.springs.iter();
-            for (w, &word) in cs.in_contact.iter().enumerate() {
-                let mut bits = word;
-                while bits != 0 {
-                    let k = w * 64 + bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    if let Some(h) = next.next() {
-                        out[base + k] = *h;
-                    }
-                }
+            for (k, h) in set_bits(&cs.in_contact).zip(cs.springs.iter()) {
+                out[base + k] = *h;
             }
         }
         out
@@ -281,29 +274,12 @@ impl NeighbourList {
             Vec::with_capacity(old_springs.iter().map(|c| c.springs.len()).sum());
         for (c, cs) in old_springs.into_iter().enumerate() {
             let base = old_offsets[c * ROWS] as usize;
-            let mut next = cs.springs.into_iter();
-            for (w, &word) in cs.in_contact.iter().enumerate() {
-                let mut bits = word;
-                while bits != 0 {
-                    let k = w * 64 + bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    if let Some(h) = next.next() {
-                        old_slot[base + k] = old_flat.len() as u32;
-                        old_flat.push(h);
-                    }
-                }
+            for (k, h) in set_bits(&cs.in_contact).zip(cs.springs) {
+                old_slot[base + k] = old_flat.len() as u32;
+                old_flat.push(h);
             }
         }
-        let same_storage = old_ids == ids;
-        let mut old_index: Vec<(u64, u32)> = Vec::new();
-        if !same_storage {
-            old_index = old_ids
-                .iter()
-                .enumerate()
-                .map(|(k, &id)| (id, k as u32))
-                .collect();
-            old_index.sort_unstable();
-        }
+        let old_rows = OldRows::new(old_ids, ids);
 
         self.offsets.reserve_exact(n + 1);
         self.offsets.push(0);
@@ -329,13 +305,8 @@ impl NeighbourList {
             };
             if !old_flat.is_empty() {
                 for i in a..b {
-                    let oi = if same_storage {
-                        i
-                    } else {
-                        match old_index.binary_search_by_key(&ids[i], |e| e.0) {
-                            Ok(k) => old_index[k].1 as usize,
-                            Err(_) => continue,
-                        }
+                    let Some(oi) = old_rows.of(i, ids[i]) else {
+                        continue;
                     };
                     if oi + 1 >= old_offsets.len() {
                         continue;

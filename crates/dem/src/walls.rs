@@ -9,6 +9,7 @@
 //! surface point. Walls translate rigidly at a prescribed velocity (m/s); the contact sees
 //! that velocity. The rigid wall of a material with E = ∞ gives E* = E_p/(1 − ν_p²).
 
+use crate::remap::OldRows;
 use crate::stl::StlMesh;
 use crate::{DemError, Vec3};
 use parry3d_f64::math::{Pose, Vector};
@@ -266,29 +267,12 @@ impl WallLists {
         skin: f64,
     ) {
         let old = std::mem::take(self);
-        let same_storage = old_ids == ids;
-        let mut old_index: Vec<(u64, u32)> = Vec::new();
-        if !same_storage {
-            old_index = old_ids
-                .iter()
-                .enumerate()
-                .map(|(k, &id)| (id, k as u32))
-                .collect();
-            old_index.sort_unstable();
-        }
+        let old_index = OldRows::new(old_ids, ids);
         let old_rows = old.offsets.len().saturating_sub(1);
         self.offsets.reserve_exact(pos.len() + 1);
         self.offsets.push(0);
         for i in 0..pos.len() {
-            let oi = if same_storage {
-                Some(i)
-            } else {
-                old_index
-                    .binary_search_by_key(&ids[i], |e| e.0)
-                    .ok()
-                    .map(|k| old_index[k].1 as usize)
-            }
-            .filter(|&oi| oi < old_rows);
+            let oi = old_index.of(i, ids[i]).filter(|&oi| oi < old_rows);
             let old_row = oi.map_or(0..0, |oi| {
                 old.offsets[oi] as usize..old.offsets[oi + 1] as usize
             });
