@@ -29,7 +29,7 @@ use sluice_mesh::{
 use super::limiter::{Limiter, neumann};
 use super::{
     InterfaceScheme, TransportInfo, TransportInput, boundary_inflow, boundary_liquid_fraction,
-    check_finite,
+    check_finite, check_inputs,
 };
 use crate::FlowError;
 use crate::momentum::{AdvectionScheme, View, shift};
@@ -261,25 +261,8 @@ impl InterfaceScheme for AlgebraicScheme {
         dt: f64,
         liquid_flux: &mut StaggeredVector,
     ) -> Result<TransportInfo, FlowError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(FlowError::InvalidInput(format!(
-                "interface time step {dt} s; expected a positive finite number"
-            )));
-        }
-        gamma.check_same_grid(&self.grid)?;
-        input.flux.x.check_same_grid(&self.grid)?;
-        liquid_flux.x.check_same_grid(&self.grid)?;
-        if !input.boundaries.fits(&self.grid) {
-            return Err(FlowError::InvalidInput(
-                "boundaries do not fit the interface grid".into(),
-            ));
-        }
-        if let Some(vf) = input.void_fraction {
-            vf.old.check_same_grid(&self.grid)?;
-            vf.new.check_same_grid(&self.grid)?;
-        }
         // A non-finite γ is reported where it is, before transport would spread it.
-        check_finite(gamma, input.step)?;
+        check_inputs(&self.grid, gamma, input, dt, liquid_flux)?;
         fill_ghosts(gamma, input.boundaries, input.time, liquid_fraction_bc)?;
         self.normals(gamma, input.boundaries, input.time)?;
         let phi = input.flux;

@@ -27,7 +27,7 @@ pub mod limiter;
 pub use algebraic::{AlgebraicParams, AlgebraicScheme};
 pub use geometric::{GeometricParams, GeometricScheme, NormalMethod};
 
-use sluice_mesh::{Boundaries, CellField, FaceLocation, Field, PatchKind, StaggeredVector};
+use sluice_mesh::{Boundaries, CellField, FaceLocation, Field, Grid, PatchKind, StaggeredVector};
 
 use crate::timestep::DtLimit;
 use crate::{FlowError, VoidFraction};
@@ -158,4 +158,35 @@ pub(crate) fn check_finite(gamma: &CellField, step: u64) -> Result<(f64, f64), F
         }),
         None => Ok((min, max)),
     }
+}
+
+/// The checks every scheme makes before a step: a positive finite `dt`, fields and
+/// boundaries on the scheme's `grid`, and a finite γ (its first non-finite sample is
+/// reported where it is, before transport would spread it).
+pub(crate) fn check_inputs(
+    grid: &Grid,
+    gamma: &CellField,
+    input: &TransportInput<'_>,
+    dt: f64,
+    liquid_flux: &StaggeredVector,
+) -> Result<(), FlowError> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(FlowError::InvalidInput(format!(
+            "interface time step {dt} s; expected a positive finite number"
+        )));
+    }
+    gamma.check_same_grid(grid)?;
+    input.flux.x.check_same_grid(grid)?;
+    liquid_flux.x.check_same_grid(grid)?;
+    if !input.boundaries.fits(grid) {
+        return Err(FlowError::InvalidInput(
+            "boundaries do not fit the interface grid".into(),
+        ));
+    }
+    if let Some(vf) = input.void_fraction {
+        vf.old.check_same_grid(grid)?;
+        vf.new.check_same_grid(grid)?;
+    }
+    check_finite(gamma, input.step)?;
+    Ok(())
 }

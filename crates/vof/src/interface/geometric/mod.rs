@@ -44,7 +44,9 @@ use sluice_mesh::{
 };
 
 use super::limiter::neumann;
-use super::{InterfaceScheme, TransportInfo, TransportInput, boundary_inflow, check_finite};
+use super::{
+    InterfaceScheme, TransportInfo, TransportInput, boundary_inflow, check_finite, check_inputs,
+};
 use crate::FlowError;
 use crate::momentum::{View, shift};
 use crate::timestep::DtLimit;
@@ -173,24 +175,8 @@ impl InterfaceScheme for GeometricScheme {
         dt: f64,
         liquid_flux: &mut StaggeredVector,
     ) -> Result<TransportInfo, FlowError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(FlowError::InvalidInput(format!(
-                "interface time step {dt} s; expected a positive finite number"
-            )));
-        }
-        gamma.check_same_grid(&self.grid)?;
-        input.flux.x.check_same_grid(&self.grid)?;
-        liquid_flux.x.check_same_grid(&self.grid)?;
-        if !input.boundaries.fits(&self.grid) {
-            return Err(FlowError::InvalidInput(
-                "boundaries do not fit the interface grid".into(),
-            ));
-        }
-        if let Some(vf) = input.void_fraction {
-            vf.old.check_same_grid(&self.grid)?;
-            vf.new.check_same_grid(&self.grid)?;
-        }
-        check_finite(gamma, input.step)?;
+        // A non-finite γ is reported where it is, before transport would spread it.
+        check_inputs(&self.grid, gamma, input, dt, liquid_flux)?;
         let phi = input.flux;
         let e_old = input.void_fraction.map(|v| v.old);
         let e_new = input.void_fraction.map(|v| v.new);
