@@ -153,5 +153,6 @@ pub fn all_cases() -> Vec<Case> {
     cases.extend(crate::cases::fluid::cases());
     cases.extend(crate::cases::interface::cases());
     cases.extend(crate::cases::interface_drop::cases());
+    cases.extend(crate::cases::interface_bubble::cases());
     cases
 }

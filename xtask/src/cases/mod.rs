@@ -6,6 +6,7 @@ pub mod fluid;
 pub mod fluid_bench;
 pub mod interface;
 pub mod interface_bench;
+pub mod interface_bubble;
 pub mod interface_drop;
 pub mod interfoam;
 pub mod mesh;
