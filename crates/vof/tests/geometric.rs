@@ -4,6 +4,9 @@
 //! transport of a straight interface, a time-varying fluid fraction ε < 1, inflow and
 //! bad input.
 
+mod common;
+
+use common::{disc, stream_flux};
 use std::f64::consts::PI;
 
 use rand::{Rng, SeedableRng};
@@ -214,40 +217,6 @@ const N: usize = 64;
 
 fn grid_2d(n: usize) -> Grid {
     Grid::from_extent([0.0; 3], [1.0, 1.0 / n as f64, 1.0], [n, 1, n]).unwrap()
-}
-
-fn disc(g: &Grid, centre: [f64; 2], r: f64) -> CellField {
-    // Cell-averaged indicator by 8 × 8 sub-samples.
-    let h = g.h(sluice_mesh::Axis::X);
-    CellField::from_fn(g, |x: Vec3| {
-        let mut inside = 0;
-        for a in 0..8 {
-            for b in 0..8 {
-                let px = x.x + (a as f64 + 0.5) / 8.0 * h - 0.5 * h;
-                let pz = x.z + (b as f64 + 0.5) / 8.0 * h - 0.5 * h;
-                if (px - centre[0]).powi(2) + (pz - centre[1]).powi(2) < r * r {
-                    inside += 1;
-                }
-            }
-        }
-        inside as f64 / 64.0
-    })
-}
-
-/// Discretely divergence-free face flux from a stream function at the cell corners:
-/// `φ_x = ∂ψ/∂z`, `φ_z = −∂ψ/∂x` (the x–z plane).
-fn stream_flux(g: &Grid, psi: impl Fn(f64, f64) -> f64 + Sync) -> StaggeredVector {
-    let h = g.h(sluice_mesh::Axis::X);
-    let mut f = StaggeredVector::zeros(g);
-    f.x.par_set_interior(|[i, _, k]| {
-        let x = i as f64 * h;
-        (psi(x, (k + 1) as f64 * h) - psi(x, k as f64 * h)) / h
-    });
-    f.z.par_set_interior(|[i, _, k]| {
-        let z = k as f64 * h;
-        -(psi((i + 1) as f64 * h, z) - psi(i as f64 * h, z)) / h
-    });
-    f
 }
 
 fn periodic(g: &Grid) -> Boundaries {

@@ -1,9 +1,12 @@
 //! The algebraic interface scheme: boundedness and conservation on a translated and a
 //! rotated disc, with ε = 1 and with a fixed fluid fraction ε < 1 (a porous hole).
 
+mod common;
+
+use common::{disc, stream_flux};
 use std::f64::consts::PI;
 
-use sluice_mesh::{Boundaries, CellField, Grid, PatchKind, Side, StaggeredVector, Vec3};
+use sluice_mesh::{Boundaries, CellField, Grid, PatchKind, Side, StaggeredVector};
 use sluice_vof::interface::liquid_volume;
 use sluice_vof::{
     AlgebraicParams, AlgebraicScheme, FlowError, InterfaceScheme, TransportInput, VoidFraction,
@@ -13,40 +16,6 @@ const N: usize = 64;
 
 fn grid() -> Grid {
     Grid::from_extent([0.0; 3], [1.0, 1.0 / N as f64, 1.0], [N, 1, N]).unwrap()
-}
-
-fn disc(g: &Grid, centre: [f64; 2], r: f64) -> CellField {
-    // Cell-averaged indicator by 8 × 8 sub-samples.
-    let h = 1.0 / N as f64;
-    CellField::from_fn(g, |x: Vec3| {
-        let mut inside = 0;
-        for a in 0..8 {
-            for b in 0..8 {
-                let px = x.x + (a as f64 + 0.5) / 8.0 * h - 0.5 * h;
-                let pz = x.z + (b as f64 + 0.5) / 8.0 * h - 0.5 * h;
-                if (px - centre[0]).powi(2) + (pz - centre[1]).powi(2) < r * r {
-                    inside += 1;
-                }
-            }
-        }
-        inside as f64 / 64.0
-    })
-}
-
-/// Discretely divergence-free face flux from a stream function at the cell corners:
-/// `φ_x = ∂ψ/∂z`, `φ_z = −∂ψ/∂x`.
-fn stream_flux(g: &Grid, psi: impl Fn(f64, f64) -> f64 + Sync) -> StaggeredVector {
-    let h = 1.0 / N as f64;
-    let mut f = StaggeredVector::zeros(g);
-    f.x.par_set_interior(|[i, _, k]| {
-        let x = i as f64 * h;
-        (psi(x, (k + 1) as f64 * h) - psi(x, k as f64 * h)) / h
-    });
-    f.z.par_set_interior(|[i, _, k]| {
-        let z = k as f64 * h;
-        -(psi((i + 1) as f64 * h, z) - psi(i as f64 * h, z)) / h
-    });
-    f
 }
 
 struct Run {

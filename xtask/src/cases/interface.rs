@@ -278,6 +278,22 @@ fn conservation_metrics(tag: &str, r: &RunResult) -> Vec<Metric> {
     ]
 }
 
+/// The chart series of the two schemes' E1 against N, in [`schemes`] order.
+fn scheme_series(series: &[Vec<(f64, f64)>; 2]) -> Vec<Series> {
+    vec![
+        Series {
+            label: format!("geometric (PLIC, {NORMAL_2D:?}, WY split)"),
+            points: series[0].clone(),
+            line: true,
+        },
+        Series {
+            label: "algebraic (compression + MULES)".into(),
+            points: series[1].clone(),
+            line: true,
+        },
+    ]
+}
+
 fn zalesak(mode: Mode) -> Result<Outcome, String> {
     let sizes: &[usize] = match mode {
         Mode::Quick => &[50, 100],
@@ -354,18 +370,7 @@ fn zalesak(mode: Mode) -> Result<Outcome, String> {
         x_label: "cells across the domain N".into(),
         y_label: "E1 = Σ|γ − γ₀| h²".into(),
         log: true,
-        series: vec![
-            Series {
-                label: format!("geometric (PLIC, {NORMAL_2D:?}, WY split)"),
-                points: series[0].clone(),
-                line: true,
-            },
-            Series {
-                label: "algebraic (compression + MULES)".into(),
-                points: series[1].clone(),
-                line: true,
-            },
-        ],
+        series: scheme_series(&series),
     };
     Ok(Outcome {
         metrics,
@@ -481,28 +486,22 @@ fn single_vortex(mode: Mode) -> Result<Outcome, String> {
         x_label: "cells across the domain N".into(),
         y_label: "E1 = Σ|γ − γ_exact| h²".into(),
         log: true,
-        series: vec![
-            Series {
-                label: format!("geometric (PLIC, {NORMAL_2D:?}, WY split)"),
-                points: series[0].clone(),
-                line: true,
-            },
-            Series {
-                label: "algebraic (compression + MULES)".into(),
-                points: series[1].clone(),
-                line: true,
-            },
-            Series {
-                label: "isoAdvector isoAlpha".into(),
-                points: refs(&iso),
-                line: false,
-            },
-            Series {
-                label: "isoAdvector plicRDF".into(),
-                points: refs(&rdf),
-                line: false,
-            },
-        ],
+        series: [
+            scheme_series(&series),
+            vec![
+                Series {
+                    label: "isoAdvector isoAlpha".into(),
+                    points: refs(&iso),
+                    line: false,
+                },
+                Series {
+                    label: "isoAdvector plicRDF".into(),
+                    points: refs(&rdf),
+                    line: false,
+                },
+            ],
+        ]
+        .concat(),
     };
     Ok(Outcome {
         metrics,
