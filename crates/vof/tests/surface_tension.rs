@@ -241,6 +241,41 @@ fn height_function_curvature_of_a_circle() {
     assert!(omax >= 1.5 && o2 >= 1.5, "orders {o2}, {omax}");
 }
 
+/// A circle 1.5 cells from each wall (the static drop of D/h = 12.8 in the unit box):
+/// the wall's ghosts mirror the interface, so a 7-cell column through an interface
+/// cell near the wall reads the mirror image. The bounded columns stop at the first
+/// empty cell, so every interface cell has heights on its dominant axis and the
+/// curvature error is that of a circle far from walls (measured: max 2.3 % at R/h =
+/// 6.4; before the columns were bounded, 24 of the 52 interface cells had no heights and
+/// the CSF fallback gave errors up to 24 %). The sphere of the same set-up: no cell
+/// falls back to CSF, and the error stays within the sphere test's bounds.
+#[test]
+fn height_functions_next_to_a_wall() {
+    let n = 16;
+    let g = Grid::from_extent([0.0; 3], [1.0, 1.0 / n as f64, 1.0], [n, 1, n]).unwrap();
+    let r = 0.4;
+    let gamma = disc_fractions(&g, [0.5, 0.5], r);
+    let mut hf = HeightCurvature::new(&g);
+    let kappa = hf.compute(&gamma, &Boundaries::walls(&g), 0.0).unwrap();
+    let [e2, emax, mean] = curvature_errors(&gamma, kappa, 1.0 / r);
+    let stats = hf.stats();
+    println!("HF circle by a wall: rms {e2:.3e}, max {emax:.3e}, mean {mean:.3e}, {stats:?}");
+    assert_eq!(stats.dominant_axis, stats.interface_cells);
+    assert!(emax < 0.03, "max curvature error {emax:e}");
+    let g = Grid::from_extent([0.0; 3], [1.0; 3], [n; 3]).unwrap();
+    let gamma = sphere_fractions(&g, [0.5; 3], r, 64);
+    let mut hf = HeightCurvature::new(&g);
+    let kappa = hf.compute(&gamma, &Boundaries::walls(&g), 0.0).unwrap();
+    let [e2, emax, mean] = curvature_errors(&gamma, kappa, 2.0 / r);
+    let stats = hf.stats();
+    println!("HF sphere by a wall: rms {e2:.3e}, max {emax:.3e}, mean {mean:.3e}, {stats:?}");
+    assert_eq!(stats.csf_fallback, 0);
+    assert!(
+        e2 < 0.01 && emax < 0.05,
+        "curvature errors rms {e2:e}, max {emax:e}"
+    );
+}
+
 /// Height functions on the sphere of `csf_curvature_of_a_sphere` at R/h = 8 and 16
 /// (fractions by a 128² rule: at 12² the quadrature noise of γ, ≈ 1e-3, already gives
 /// 20–50 % errors in single cells through the second difference).

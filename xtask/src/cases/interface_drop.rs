@@ -9,10 +9,17 @@
 //! uniform grid. Two curvatures: the exact `1/R` (balanced force alone: Francois et al.
 //! 2006, J. Comput. Phys. 213:141, § 4.1 — machine zero) and CSF, equation (8) of Li & Li
 //! (2017), with 4 passes of 1-2-1 smoothing, and height functions (Popinet 2009), for
-//! which the goal is ≤ 1e-8 at the end of Basilisk's run `t = D²/μ` (full mode;
-//! quick mode runs 1 % of it and keeps a regression window). A 3-D drop (16³ quick,
-//! 32³ full) and, in full mode, a stability sweep over La = 1.2e4 … 1.2e6 for CSF and
-//! HF (bounded, or the error the program gives).
+//! which the goal is ≤ 1e-8 at the end of the run. Quick mode runs 10 capillary
+//! times `√(ρD³/σ)`; full mode Basilisk's `t = D²/μ` (≈ 110 capillary times). With
+//! height functions the currents decay to ≈ 2e-11 by 14 capillary times; later the
+//! grid-centred drop slides off its position (the symmetric state is an unstable
+//! equilibrium of the discrete force, growth rate ∝ 1/μ), so the full run ends near
+//! 1e-4 and misses the goal (the metrics report the smallest value, its time and how
+//! far the drop moved). A 3-D drop: 16³ (D/h = 12.8) for 1 capillary time in quick
+//! mode, 32³ for 10 in full mode. In full mode, a stability sweep over La = 1.2e4 …
+//! 1.2e6 for CSF and HF (bounded, or the error the program gives) and the 16³ drop for
+//! 10 capillary times, whose mode-2 oscillation grows (≈ ×4 a period) at that
+//! resolution whatever the step or the wall distance.
 
 use std::time::Instant;
 
@@ -73,6 +80,10 @@ fn drop_fractions(g: &Grid, c: f64, r: f64, q: usize) -> CellField {
 pub(crate) struct DropRun {
     pub max_speed_end: f64,
     max_speed: f64,
+    /// The smallest of the per-step largest speeds (√(σ/ρD)) and its time (√(ρD³/σ)).
+    min_speed: (f64, f64),
+    /// How far the drop's centroid moved over the run, in cells.
+    centroid_shift: f64,
     jump_first: f64,
     jump_end: f64,
     steps: usize,
@@ -157,6 +168,18 @@ pub(crate) fn run(
         let kappa = if three_d { 2.0 / r } else { 1.0 / r };
         (pin / nin - pout / nout) / kappa - 1.0
     };
+    let centroid = |m: &TwoPhaseModel| {
+        let (mut s, mut v) = ([0.0; 3], 0.0);
+        m.liquid_fraction().for_each_interior(|[i, j, k], f| {
+            let x = g.cell_centre([i as usize, j as usize, k as usize]);
+            for (a, c) in [x.x, x.y, x.z].into_iter().enumerate() {
+                s[a] += f * c;
+            }
+            v += f;
+        });
+        s.map(|c| c / v)
+    };
+    let centroid_start = centroid(&m);
     let scale = (1.0 / D).sqrt();
     let t_cap = D.powf(1.5);
     let (mut steps, mut max_speed, mut speed, mut jump_first) = (0, 0.0_f64, 0.0, f64::NAN);
@@ -186,9 +209,22 @@ pub(crate) fn run(
             break;
         }
     }
+    let min_speed = history
+        .iter()
+        .copied()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or((f64::NAN, f64::NAN), |(t, u)| (u, t));
+    let centroid_end = centroid(&m);
+    let centroid_shift = (0..3)
+        .map(|a| (centroid_end[a] - centroid_start[a]).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / h;
     Ok(DropRun {
         max_speed_end: speed / scale,
         max_speed: max_speed / scale,
+        min_speed,
+        centroid_shift,
         jump_first,
         jump_end: jump(&m),
         steps,
@@ -216,10 +252,12 @@ fn run_ok(
 fn static_drop(mode: Mode) -> Result<Outcome, String> {
     let n = 32;
     let t_visc = D * D / (D / LAPLACE).sqrt();
-    // Quick: 1 % of Basilisk's run t = D²/μ (≈ 1 capillary time √(ρD³/σ) = 0.72,
-    // ≈ 360 steps); full: Basilisk's whole run (≈ 36 000 steps).
+    let t_cap = D.powf(1.5);
+    // Quick: 10 capillary times √(ρD³/σ) (≈ 9 % of Basilisk's run, ≈ 3 300 steps), by
+    // when the height-function currents have decayed below the goal; full: Basilisk's
+    // whole run t = D²/μ ≈ 110 capillary times (≈ 36 000 steps).
     let t_end = match mode {
-        Mode::Quick => 0.01 * t_visc,
+        Mode::Quick => QUICK_CAPILLARY_TIMES * t_cap,
         Mode::Full => t_visc,
     };
     let mut metrics = Vec::new();
@@ -254,28 +292,42 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
         .upper(1e-8),
     );
     let hf = run_ok(n, false, CurvatureMethod::HeightFunction, t_end)?;
-    let (hf_window, hf_note) = match mode {
-        Mode::Quick => (
-            HF_QUICK_WINDOW,
-            "quick mode runs 1 % of Basilisk's time: the currents have not decayed yet, so the window is a regression guard and the goal applies to the full run",
+    let hf_note = match mode {
+        Mode::Quick => format!(
+            "quick mode stops at {QUICK_CAPILLARY_TIMES} capillary times, after the decay and before the drift of the full run (see hf-centroid-shift)"
         ),
-        Mode::Full => (HF_FULL_WINDOW, "full run to t = D²/μ as Basilisk"),
+        Mode::Full => "full run to t = D²/μ as Basilisk: the currents fall to ≈ 2e-11 by t ≈ 14 √(ρD³/σ), then the centred drop slides off its grid-symmetric position (an unstable equilibrium of the discrete force: the growth rate scales as 1/μ, 0.36 per capillary time at La = 12 000, 0.13 at La = 1 200) and the currents rise to ≈ 1e-4".into(),
     };
     metrics.push(
         Metric::new(
             "hf-spurious-velocity",
             hf.max_speed_end,
             "√(σ/ρD)",
-            format!("largest |u| at the end, {label}, height functions (Popinet 2009) + balanced force; goal ≤ 1e-8 (Basilisk, level 5: {BASILISK_LEVEL5:e}); {hf_note}, window {hf_window:e}"),
+            format!("largest |u| at the end, {label}, height functions (Popinet 2009) + balanced force; the issue's goal ≤ 1e-8 (Basilisk, level 5: {BASILISK_LEVEL5:e}); {hf_note}"),
         )
         .reference(BASILISK_LEVEL5)
-        .upper(hf_window),
+        .upper(1e-8),
     );
+    metrics.push(Metric::info(
+        "hf-spurious-velocity-min-over-run",
+        hf.min_speed.0,
+        "√(σ/ρD)",
+        format!(
+            "smallest of the per-step largest |u| (HF), reached at t = {:.2} √(ρD³/σ)",
+            hf.min_speed.1
+        ),
+    ));
     metrics.push(Metric::info(
         "hf-spurious-velocity-max-over-run",
         hf.max_speed,
         "√(σ/ρD)",
         "largest |u| over all steps (HF)",
+    ));
+    metrics.push(Metric::info(
+        "hf-centroid-shift",
+        hf.centroid_shift,
+        "cells",
+        "distance the drop's centroid moved over the run (HF); the exact-κ drop cannot move",
     ));
     metrics.push(
         Metric::new(
@@ -293,9 +345,9 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
             "csf-spurious-velocity",
             csf.max_speed_end,
             "√(σ/ρD)",
-            format!("largest |u| at the end, {label}, CSF (4 × 1-2-1) + balanced force. CSF-type curvatures are reported at ~1e-3–1e-2 in the literature (Francois et al. 2006; Popinet 2009); this smoothed CSF is above that (≈ 4.6e-2), window 0.1 is a regression guard"),
+            format!("largest |u| at the end, {label}, CSF (4 × 1-2-1) + balanced force. CSF-type curvatures are reported at ~1e-3–1e-2 in the literature (Francois et al. 2006; Popinet 2009); this smoothed CSF is above that (≈ 0.09 after 10 capillary times), window 0.15 is a regression guard"),
         )
-        .upper(0.1),
+        .upper(0.15),
     );
     metrics.push(Metric::info(
         "csf-spurious-velocity-max-over-run",
@@ -323,33 +375,62 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
         .reference(0.0)
         .upper(0.03),
     );
-    // 3-D: 16³ (D/h = 12.8) in quick mode, 32³ (D/h = 25.6) in full mode, same time.
-    let n3 = match mode {
-        Mode::Quick => 16,
-        Mode::Full => 32,
+    // 3-D: 16³ (D/h = 12.8) for 1 capillary time in quick mode; 32³ (D/h = 25.6) for 10
+    // in full mode, where the 16³ drop's 10-capillary-time run joins the stability
+    // figures.
+    let (n3, t3) = match mode {
+        Mode::Quick => (16, t_cap),
+        Mode::Full => (32, QUICK_CAPILLARY_TIMES * t_cap),
     };
-    let t3 = 0.01 * t_visc;
-    let label3 = format!("t = {t3:.3}, {n3}³ cells, D/h = {:.1}", D * n3 as f64);
+    let label3 = format!(
+        "t = {t3:.3} ({:.0} √(ρD³/σ)), {n3}³ cells, D/h = {:.1}",
+        t3 / t_cap,
+        D * n3 as f64
+    );
     let hf3 = run_ok(n3, true, CurvatureMethod::HeightFunction, t3)?;
     let csf3 = run_ok(n3, true, CurvatureMethod::default(), t3)?;
+    let (hf3_window, hf3_note) = match mode {
+        Mode::Quick => (
+            HF3_QUICK_WINDOW,
+            format!(
+                "quick: regression window {HF3_QUICK_WINDOW:e}; the goal 1e-8 applies to the full run"
+            ),
+        ),
+        Mode::Full => (1e-8, "the issue's goal ≤ 1e-8".to_string()),
+    };
     metrics.push(
         Metric::new(
             "3d-hf-spurious-velocity",
             hf3.max_speed_end,
             "√(σ/ρD)",
-            format!("largest |u| at the end, {label3}, height functions + balanced force; regression window {HF3_WINDOW:e} (goal 1e-8 as 2-D)"),
+            format!(
+                "largest |u| at the end, {label3}, height functions + balanced force; {hf3_note}"
+            ),
         )
-        .upper(HF3_WINDOW),
+        .upper(hf3_window),
     );
+    metrics.push(Metric::info(
+        "3d-hf-spurious-velocity-min-over-run",
+        hf3.min_speed.0,
+        "√(σ/ρD)",
+        format!(
+            "smallest of the per-step largest |u| (3-D HF), at t = {:.2} √(ρD³/σ)",
+            hf3.min_speed.1
+        ),
+    ));
+    let jump3_window = match mode {
+        Mode::Quick => HF3_JUMP_QUICK_WINDOW,
+        Mode::Full => 0.01,
+    };
     metrics.push(
         Metric::new(
             "3d-hf-laplace-jump-error",
             hf3.jump_end.abs(),
             "1",
-            format!("|Δp R/(2σ) − 1| at the end, 3-D, height functions; the issue's goal is 1 %, reached in 2-D at D/h = 25.6; window {HF3_JUMP_WINDOW} at D/h = 12.8 is a regression guard"),
+            format!("|Δp R/(2σ) − 1| at the end, 3-D, height functions; the issue's goal is 1 % (full mode, D/h = 25.6); quick mode at D/h = 12.8 keeps a regression window {HF3_JUMP_QUICK_WINDOW}"),
         )
         .reference(0.0)
-        .upper(HF3_JUMP_WINDOW),
+        .upper(jump3_window),
     );
     metrics.push(Metric::info(
         "3d-csf-spurious-velocity",
@@ -419,16 +500,13 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
     Ok(Outcome { metrics, charts })
 }
 
-/// Regression window of the 2-D HF run in quick mode (1 % of the run).
-const HF_QUICK_WINDOW: f64 = 1e-3;
-/// Window of the 2-D HF run in full mode.
-const HF_FULL_WINDOW: f64 = 1e-3;
-/// Regression window of the 3-D HF run (16³, D/h = 12.8: measured 7.0e-2 at the end of
-/// the quick run; the 1e-8 goal is not reached at this resolution).
-const HF3_WINDOW: f64 = 0.1;
-/// Regression window of the 3-D HF Laplace jump (16³: measured 4.5 %; the 1 %
-/// is not reached at D/h = 12.8).
-const HF3_JUMP_WINDOW: f64 = 0.06;
+/// How long the quick run lasts, in capillary times `√(ρD³/σ)`.
+const QUICK_CAPILLARY_TIMES: f64 = 10.0;
+/// Regression window of the quick 3-D HF run (16³, D/h = 12.8, 1 capillary time:
+/// measured 2.6e-4; before the columns were bounded, 7e-2).
+const HF3_QUICK_WINDOW: f64 = 1e-3;
+/// Regression window of the quick 3-D HF Laplace jump (16³: measured 0.91 %; before the columns were bounded, 4.5 %).
+const HF3_JUMP_QUICK_WINDOW: f64 = 0.02;
 
 /// The stability sweep: the 2-D drop at La = 12 000, 1.2e5, 1.2e6 with CSF and HF for
 /// 5 capillary times `√(ρD³/σ)`: bounded (the largest speed at the end) or failed (the
@@ -465,6 +543,26 @@ fn stability_sweep() -> Result<(Vec<Metric>, Chart), String> {
             line: true,
         });
     }
+    // The 3-D drop at D/h = 12.8 for 10 capillary times.
+    let r = run(
+        16,
+        true,
+        CurvatureMethod::HeightFunction,
+        10.0 * D.powf(1.5),
+        LAPLACE,
+    )?;
+    metrics.push(Metric::info(
+        "stability-3d-hf-16-la-1.2e4",
+        if r.failure.is_some() { -1.0 } else { r.max_speed_end },
+        "√(σ/ρD)",
+        format!(
+            "3-D, 16³ (D/h = 12.8), height functions, La = 12 000, 10 capillary times: {}; smallest largest-|u| {:.2e} at t = {:.2} √(ρD³/σ), Laplace jump error at the end {:.3} (value: largest |u| at the end, −1 = failed)",
+            r.failure.as_deref().unwrap_or("ran to the end"),
+            r.min_speed.0,
+            r.min_speed.1,
+            r.jump_end
+        ),
+    ));
     Ok((
         metrics,
         Chart {

@@ -8,15 +8,20 @@
 //! of the column through the cell `c + t` (`t` a tangential offset) is the sum of γ over
 //! the column,
 //!
-//! `H_t = h_a (Σ_{j=−J₋}^{J₊} γ'_{t,j} − J₋ − ½)`, `γ'_{t,j} = γ(c + t + u j e_a)`,
+//! `H_t = h_a (Σ_{j=1−J₋}^{J₊−1} γ'_{t,j} + 1 − J₋ − ½)`, `γ'_{t,j} = γ(c + t + u j e_a)`,
 //!
 //! measured from the centre of the cell level of `c` towards the gas (`u = ±1`, the
-//! side where γ decreases). The column starts at `J₋ = J₊ = 3` (7 cells) and is
-//! *consistent* when its liquid end (`j = −J₋`) is full and its gas end (`j = J₊`) is
-//! empty; an end that is not is extended cell by cell up to [`COLUMN_HALF_MAX`] = 5
-//! (Popinet 2009, § 3.2: the stencil grows until the column crosses the interface
-//! once). Beyond the ghost layer the column reads the outermost ghost (zero gradient,
-//! the wall rule of γ).
+//! side where γ decreases). The column is *bounded* (Popinet 2009, § 3.2): `j = −J₋` is
+//! the first full cell towards the liquid and `j = J₊` the first empty cell towards the
+//! gas, each searched up to [`COLUMN_HALF_MAX`] = 5 cells; the column is *consistent*
+//! when both ends exist and it crosses the interface once (no empty cell on the liquid
+//! side after a non-empty one, no full cell on the gas side after a non-full one). The
+//! sum is that of the classic 7-cell column (`J₋ = J₊ = 3`) wherever that one is
+//! consistent, but cells past the ends are never read, so a drop 1–3 cells from a wall
+//! keeps its heights although the wall's ghosts hold its mirror image (with 7-cell
+//! columns half of the interface cells of a D/h = 12.8 drop in the unit box lost their
+//! heights, and the drop broke up). Beyond the ghost layer the column reads the
+//! outermost ghost (zero gradient, the wall rule of γ).
 //!
 //! With the heights of the 3 (2-D) or 3×3 (3-D) columns around `c`, centred
 //! differences give `H_b = (H_{+b} − H_{−b})/(2h_b)`, `H_bb = (H_{+b} − 2H_0 +
@@ -35,8 +40,9 @@
 //! cells, e.g. under-resolved interfaces with `R ≲ 2h`, or near corners of the normal):
 //! first the other active axes in decreasing order of `|n_a|` (Popinet 2009, § 3.3);
 //! then — instead of Popinet's paraboloid fit, not implemented — the mean curvature of
-//! the cells of the 3×3(×3) block around it that have heights; where none has, the
-//! CSF curvature of that cell ([`super::CsfCurvature`], 4 passes of 1-2-1 smoothing).
+//! the cells of the 3×3(×3) block around it that have heights, or of the 5×5(×5) block
+//! where none in the smaller one has; where none has, the CSF curvature of that cell
+//! ([`super::CsfCurvature`], 4 passes of 1-2-1 smoothing).
 //! In 3-D the cells that need it are the corner cells with a small γ where a
 //! neighbouring column misses the drop (1–10 % of the interface cells at R/h = 16–8);
 //! in 2-D none at R/h ≥ 8. [`HeightStats`] counts how many cells took each route.
@@ -57,11 +63,12 @@ use super::curvature::CsfCurvature;
 /// `γ` in `(ε, 1 − ε)` marks an interface cell; `γ ≤ ε` is empty, `γ ≥ 1 − ε` full.
 pub const INTERFACE_TOLERANCE: f64 = 1e-6;
 
-/// The half-length a column starts with: 7 cells (Popinet 2009).
-pub const COLUMN_HALF: usize = 3;
-
-/// The half-length an inconsistent column may be extended to: 11 cells.
+/// How far from the cell a bounded column's ends are searched: 11 cells at most.
 pub const COLUMN_HALF_MAX: usize = 5;
+
+/// How far (in cells) the fallback looks for cells with heights: the 3×3(×3) block
+/// first, then the 5×5(×5) block.
+const NEIGHBOUR_REACH: usize = 2;
 
 /// CSF smoothing passes of the fallback.
 const FALLBACK_PASSES: usize = 4;
@@ -160,22 +167,27 @@ impl HeightCurvature {
                 }
                 let [i, j, k] = grid.ijk(l);
                 let (mut sum, mut count) = (0.0, 0.0);
-                let span = |a: usize, c: usize| {
-                    if grid.is_active(Axis::ALL[a]) {
-                        c.saturating_sub(1)..=(c + 1).min(n[a] - 1)
-                    } else {
-                        c..=c
-                    }
-                };
-                for kk in span(2, k) {
-                    for jj in span(1, j) {
-                        for ii in span(0, i) {
-                            let (kq, rq) = self.route[grid.linear([ii, jj, kk])];
-                            if rq == DOMINANT || rq == OTHER {
-                                sum += kq;
-                                count += 1.0;
+                for reach in 1..=NEIGHBOUR_REACH {
+                    let span = |a: usize, c: usize| {
+                        if grid.is_active(Axis::ALL[a]) {
+                            c.saturating_sub(reach)..=(c + reach).min(n[a] - 1)
+                        } else {
+                            c..=c
+                        }
+                    };
+                    for kk in span(2, k) {
+                        for jj in span(1, j) {
+                            for ii in span(0, i) {
+                                let (kq, rq) = self.route[grid.linear([ii, jj, kk])];
+                                if rq == DOMINANT || rq == OTHER {
+                                    sum += kq;
+                                    count += 1.0;
+                                }
                             }
                         }
+                    }
+                    if count > 0.0 {
+                        break;
                     }
                 }
                 if count > 0.0 {
@@ -325,27 +337,68 @@ fn for_offsets(tang: &[usize], mut f: impl FnMut([(usize, isize); 2], f64)) {
 
 /// The height (in cells, from the centre of the level of `c`, towards `u e_a`) of the
 /// column through `c`, or `None` when it is not consistent within [`COLUMN_HALF_MAX`].
+///
+/// The column is bounded: it runs from the first full cell towards the liquid to the
+/// first empty cell towards the gas, each end searched no further than
+/// [`COLUMN_HALF_MAX`] cells from `c`. On the liquid side empty cells may come first
+/// (a neighbouring column whose interface lies below the level of `c`), but an empty
+/// cell after a non-empty one means a second crossing; likewise full cells on the gas
+/// side. Cells beyond the ends are not read, so a second interface just past them —
+/// another drop, or the mirror image of this one in a wall's ghosts when the interface
+/// is within three cells of the wall — does not spoil the height (Basilisk's bounded
+/// columns, Popinet 2009, § 3.2). The sum equals that of any longer column of full
+/// cells below and empty cells above, e.g. the 7-cell column of the same paper.
 fn column_height(g: &CellField, c: [isize; 3], a: usize, u: isize) -> Option<f64> {
     let at = |j: isize| {
         let mut q = c;
         q[a] += u * j;
         gamma_at(g, q)
     };
-    let (mut lo, mut hi) = (COLUMN_HALF as isize, COLUMN_HALF as isize);
-    while at(-lo) < 1.0 - INTERFACE_TOLERANCE {
+    let full = |v: f64| v >= 1.0 - INTERFACE_TOLERANCE;
+    let empty = |v: f64| v <= INTERFACE_TOLERANCE;
+    let g0 = at(0);
+    // Towards the liquid: the first full cell; an empty one only before any liquid.
+    let (mut lo, mut wet) = (0, !empty(g0));
+    loop {
         lo += 1;
         if lo > COLUMN_HALF_MAX as isize {
             return None;
         }
+        let v = at(-lo);
+        if full(v) {
+            break;
+        }
+        if empty(v) {
+            if wet {
+                return None;
+            }
+        } else {
+            wet = true;
+        }
     }
-    while at(hi) > INTERFACE_TOLERANCE {
+    // Towards the gas: the first empty cell; a full one only before any gas.
+    let (mut hi, mut dry) = (0, !full(g0));
+    loop {
         hi += 1;
         if hi > COLUMN_HALF_MAX as isize {
             return None;
         }
+        let v = at(hi);
+        if empty(v) {
+            break;
+        }
+        if full(v) {
+            if dry {
+                return None;
+            }
+        } else {
+            dry = true;
+        }
     }
-    let sum: f64 = (-lo..=hi).map(at).sum();
-    Some(sum - lo as f64 - 0.5)
+    // The full end (cell −lo) contributes 1, the empty end 0: the height of the top of
+    // the liquid above the centre of level 0 is Σ_{1−lo}^{hi−1} γ + (1 − lo) − ½.
+    let sum: f64 = (1 - lo..hi).map(at).sum();
+    Some(sum + (1 - lo) as f64 - 0.5)
 }
 
 /// The height-function curvature of `c` along axis `a` with gas towards `u e_a`, or

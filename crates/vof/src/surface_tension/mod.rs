@@ -50,10 +50,11 @@ pub enum CurvatureMethod {
     /// from the accuracy of the curvature.
     Prescribed(f64),
     /// Height functions (Popinet 2009, J. Comput. Phys. 228:5838, § 3): in each interface
-    /// cell, γ summed over 7-cell columns (extended to 11 where not consistent) along the
-    /// axis of the largest normal component, `κ = −H''/(1 + H'²)^{3/2}` (2-D) or the
-    /// mean-curvature formula (3-D) from centred differences of the 3 (3×3) heights;
-    /// where no axis gives consistent heights, the cell's CSF value (4 passes). See
+    /// cell, γ summed over bounded columns (from the first full to the first empty cell,
+    /// at most 5 cells either side) along the axis of the largest normal component,
+    /// `κ = −H''/(1 + H'²)^{3/2}` (2-D) or the mean-curvature formula (3-D) from centred
+    /// differences of the 3 (3×3) heights; where no axis gives consistent heights, the
+    /// mean of the neighbours that have them, else the cell's CSF value (4 passes). See
     /// [`HeightCurvature`].
     HeightFunction,
 }
