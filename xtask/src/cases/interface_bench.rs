@@ -4,7 +4,9 @@
 //! (the chart's x axis): the single-vortex shape error E1 of the algebraic and geometric
 //! schemes (`interface/single-vortex`'s set-up), and the static drop's spurious velocity
 //! with CSF and height-function curvature (`interface/static-drop`'s set-up, La = 12,000,
-//! to 1 % of D²/μ).
+//! to 10 capillary times), and the rising bubble's largest relative deviation from the
+//! reference for the four scheme and curvature pairs (`interface/rising-bubble`'s case 1
+//! to t = 3). A run that stops is reported on stderr and left out of the chart.
 
 use sluice_vof::CurvatureMethod;
 
@@ -18,6 +20,10 @@ pub const VORTEX_UNIT: &str = "single-vortex E1 against wall time";
 /// The unit of the static-drop figures.
 pub const DROP_UNIT: &str = "static-drop spurious velocity [√(σ/ρD)] against wall time";
 
+/// The unit of the rising-bubble figures.
+pub const BUBBLE_UNIT: &str =
+    "rising-bubble largest relative deviation (u_max, c_min, z_c(3)) against wall time";
+
 /// The interface benchmarks.
 pub fn benches() -> Vec<BenchCase> {
     vec![
@@ -30,6 +36,11 @@ pub fn benches() -> Vec<BenchCase> {
             name: "interface/static-drop",
             description: "static drop La = 12,000 at 16², 32² (full: 64²), CSF and height functions: spurious velocity against wall time",
             run: static_drop,
+        },
+        BenchCase {
+            name: "interface/rising-bubble",
+            description: "Hysing case 1 to t = 3 at h = 1/40 (full: 1/40, 1/80), algebraic and geometric with CSF and height functions: largest relative deviation from MooNMD against wall time",
+            run: rising_bubble,
         },
     ]
 }
@@ -53,8 +64,8 @@ fn vortex(quick: bool) -> BenchResult {
 
 fn static_drop(quick: bool) -> BenchResult {
     let sizes: &[usize] = if quick { &[16, 32] } else { &[16, 32, 64] };
-    // 1 % of the viscous time D²/μ, in the drop's time unit as the validation case.
-    let t_end = 0.01 * D * D / (D / LAPLACE).sqrt();
+    // 10 capillary times √(ρD³/σ), as the quick validation case.
+    let t_end = 10.0 * D.powf(1.5);
     let mut rows = Vec::new();
     for &n in sizes {
         for (label, curvature) in [
@@ -68,7 +79,8 @@ fn static_drop(quick: bool) -> BenchResult {
         ] {
             let r = super::interface_drop::run(n, false, curvature, t_end, LAPLACE)?;
             if let Some(f) = &r.failure {
-                return Err(format!("static drop {label} {n}²: {f}"));
+                eprintln!("    {label} {n}²: stopped ({f}); not charted");
+                continue;
             }
             eprintln!(
                 "    {label} {n}²: spurious velocity {:.3e} in {:.2} s",
@@ -80,6 +92,31 @@ fn static_drop(quick: bool) -> BenchResult {
                 value: r.max_speed_end,
                 unit: DROP_UNIT,
             });
+        }
+    }
+    Ok(rows)
+}
+
+fn rising_bubble(quick: bool) -> BenchResult {
+    let sizes: &[usize] = if quick { &[40] } else { &[40, 80] };
+    let mut rows = Vec::new();
+    for &n in sizes {
+        for r in super::interface_bubble::bench_runs(n)? {
+            match (r.error, &r.failure) {
+                (Some(e), _) => {
+                    eprintln!(
+                        "    {} h = 1/{n}: deviation {:.3e} in {:.1} s",
+                        r.label, e, r.seconds
+                    );
+                    rows.push(Figure {
+                        name: format!("bubble-{} 1/{n}", r.label),
+                        size: r.seconds,
+                        value: e,
+                        unit: BUBBLE_UNIT,
+                    });
+                }
+                (None, f) => eprintln!("    {} h = 1/{n}: stopped ({f:?}); not charted", r.label),
+            }
         }
     }
     Ok(rows)

@@ -789,6 +789,50 @@ fn curvature_label(c: CurvatureMethod) -> String {
     }
 }
 
+/// A case-1 run of `cargo xtask bench interface`: the largest relative deviation from
+/// MooNMD level 4 of the maximum rise velocity, the minimum circularity and the centroid
+/// height at t = 3 (`None` for a run that stopped), and the wall time.
+pub(crate) struct BenchRun {
+    /// `scheme+curvature`, e.g. `geometric+hf`.
+    pub label: String,
+    pub error: Option<f64>,
+    pub seconds: f64,
+    pub failure: Option<String>,
+}
+
+/// The four scheme and curvature pairs of case 1 at h = 1/`n` to t = 3.
+pub(crate) fn bench_runs(n: usize) -> Result<Vec<BenchRun>, String> {
+    let case1 = setup(1)?;
+    let refs = reference()?;
+    let t_end = 3.0;
+    let (_, u_ref) = extremum(&refs.rise_velocity, 1.0);
+    let (_, c_ref) = extremum(&refs.circularity, -1.0);
+    let z_ref = at_time(&refs.centroid, t_end);
+    let mut out = Vec::new();
+    for (scheme, curvature) in COMBINATIONS {
+        let r = run(&case1, n, scheme, curvature, t_end)?;
+        let series = |f: fn(&Sample) -> f64| -> Vec<(f64, f64)> {
+            r.samples.iter().map(|s| (s.t, f(s))).collect()
+        };
+        let error = r.failure.is_none().then(|| {
+            let (_, u) = extremum(&series(|s| s.rise_velocity), 1.0);
+            let (_, c) = extremum(&series(|s| s.circularity), -1.0);
+            let z = at_time(&series(|s| s.centroid), t_end);
+            [(u, u_ref), (c, c_ref), (z, z_ref)]
+                .into_iter()
+                .map(|(v, r)| ((v - r) / r).abs())
+                .fold(0.0, f64::max)
+        });
+        out.push(BenchRun {
+            label: format!("{}+{}", scheme.name(), curvature_name(curvature)),
+            error,
+            seconds: r.seconds,
+            failure: r.failure,
+        });
+    }
+    Ok(out)
+}
+
 fn rising_bubble(mode: Mode) -> Result<Outcome, String> {
     let case1 = setup(1)?;
     let refs = reference()?;
