@@ -674,12 +674,6 @@ pub(crate) fn martin_moyce_front() -> Result<Vec<(f64, f64)>, String> {
     table(MM_FRONT, "surge front")
 }
 
-/// Water column a wide and 2a high at the left wall of a tank 8a × 2.5a (the geometry
-/// of `examples/dam-break-2d.ron`: water 998.2 kg/m³, air 1.2 kg/m³, walls, pressure
-/// outlet on top, CFL 0.3, Δt ≤ 1 ms), a/`cells_per_a` cells, to time `t_end`.
-///
-/// Front: [`floor_front`] on the floor row. Residual height: `Σ_k γ h` in the column at
-/// the left wall.
 /// The dam breaks' tank on grid `g`: no-slip walls with a pressure outlet on top, water
 /// (998.2 kg/m³, 1 mPa s) under air (1.2 kg/m³, 18.5 µPa s), gravity, CFL 0.3.
 pub(crate) fn dam_break_setup(g: &Grid) -> Result<(Boundaries, Mixture, FlowParams), String> {
@@ -716,6 +710,12 @@ pub(crate) enum Scheme {
     Geometric,
 }
 
+/// Water column a wide and 2a high at the left wall of a tank 8a × 2.5a (the geometry
+/// of `examples/dam-break-2d.ron`: water 998.2 kg/m³, air 1.2 kg/m³, walls, pressure
+/// outlet on top, CFL 0.3, Δt ≤ 1 ms), a/`cells_per_a` cells, to time `t_end`.
+///
+/// Front: [`floor_front`] on the floor row. Residual height: `Σ_k γ h` in the column at
+/// the left wall.
 pub(crate) fn run_dam_break(
     cells_per_a: usize,
     t_end: f64,
