@@ -343,7 +343,7 @@ fn energy(mode: Mode) -> Result<Outcome, String> {
 
 /// Pours `n` beads of 2.5 mm into an `l` × `l` box from a random loose insertion and
 /// settles the bed; returns (interior solid fraction, largest speed (m/s), steps,
-/// settled, step (s), bed top (m)).
+/// settled, step (s), bed top (m), kinetic energy per particle at the end (J)).
 ///
 /// Softened glass E = 1e7 Pa (ν = 0.23, ρ = 2526 kg/m³): at the paper's 6e10 Pa the stable
 /// step is about 1e-7 s and a settling run takes 10⁷ steps; at 1e7 Pa it is 1e-5 s. The
@@ -351,7 +351,7 @@ fn energy(mode: Mode) -> Result<Outcome, String> {
 /// overlap under the bed's weight stays small (about 2e-3 d at the floor here).
 /// Restitution 0.5 (to settle in reasonable time) and friction μ = 0.3 (glass with some
 /// roughness; μ = 0 would pack towards 0.64, μ → ∞ towards 0.55).
-fn pour_and_settle(n: usize, l: f64, seed: u64) -> Result<[f64; 6], String> {
+fn pour_and_settle(n: usize, l: f64, seed: u64) -> Result<[f64; 7], String> {
     use rand::{Rng, SeedableRng};
     use sluice_dem::insert::{Region, SizeDistribution, Target, add_placed, insert_random, settle};
     const D: f64 = 2.5e-3;
@@ -390,7 +390,12 @@ fn pour_and_settle(n: usize, l: f64, seed: u64) -> Result<[f64; 6], String> {
     }
     let dt = w.step_limits().stable;
     e(w.set_time_step(dt, SubCycling::Refuse))?;
-    // 3e-15 J a particle: an r.m.s. speed of 1.7e-5 m/s for a 2.5 mm glass bead.
+    // 3e-15 J a particle: an r.m.s. speed of 1.7e-5 m/s for a 2.5 mm glass bead. The
+    // bed does not come fully to rest: after 400,000 steps (4 s) its kinetic energy is
+    // 2.6e-15 J with this kernel, 2.3e-14 J with one that differs by round-off only and
+    // 1.7e-14 J with tangential damping (c_t = 0.93 c_n, LIGGGHTS's default), so the
+    // criterion sits at the edge of what the pour reaches; the bound is on the
+    // largest speed (measured 1.5e-4 to 6.8e-4 m/s in those runs).
     let rep = e(settle(&mut w, 3e-15, 200, 400_000))?;
     let p = w.particles();
     let v_max = p.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max);
@@ -406,6 +411,7 @@ fn pour_and_settle(n: usize, l: f64, seed: u64) -> Result<[f64; 6], String> {
         if rep.settled { 1.0 } else { 0.0 },
         dt,
         top,
+        rep.kinetic_energy_per_particle,
     ])
 }
 
@@ -416,7 +422,7 @@ fn packing(mode: Mode) -> Result<Outcome, String> {
         Mode::Full => (10_000, 20.0 * D),
     };
     let t0 = std::time::Instant::now();
-    let [phi, v_max, steps, settled, dt, top] = pour_and_settle(n, l, 1)?;
+    let [phi, v_max, steps, settled, dt, top, ke] = pour_and_settle(n, l, 1)?;
     let wall_s = t0.elapsed().as_secs_f64();
     let src = "random packings of equal frictional spheres: 0.58 (loose) to 0.64 (close), Scott & Kilgour 1969; Silbert et al. 2002; Song, Wang & Makse 2008";
     Ok(Outcome {
@@ -438,6 +444,12 @@ fn packing(mode: Mode) -> Result<Outcome, String> {
                 "kinetic energy per particle below 3e-15 J within 400,000 steps",
             )
             .lower(1.0),
+            Metric::info(
+                "kinetic-energy-per-particle",
+                ke,
+                "J",
+                "at the end of the settling run",
+            ),
             Metric::info("particles", n as f64, "1", "setup"),
             Metric::info("steps", steps, "1", "E = 1e7 Pa, e = 0.5, mu = 0.3"),
             Metric::info("time-step", dt, "s", "stable step of the softened glass"),
