@@ -267,6 +267,29 @@ const BAD: &[(&str, &[Expected])] = &[
             "1 but the scene has no liquid; expected 0",
         )],
     ),
+    (
+        "24-contact-angle.ron",
+        &[
+            (
+                "boundaries.contact_angle.x_min",
+                11,
+                25,
+                "200°; expected 0 < θ < 180",
+            ),
+            (
+                "boundaries.contact_angle.z_max",
+                11,
+                39,
+                "60° on side ZMax, which is PressureOutlet; expected a wall",
+            ),
+            (
+                "numerics.curvature",
+                13,
+                16,
+                "Csf with a contact angle other than 90°",
+            ),
+        ],
+    ),
 ];
 
 #[test]

@@ -129,6 +129,7 @@ impl FlowSimulation {
             (true, Curvature::HeightFunction) => Some(SurfaceTension {
                 coefficient: sigma,
                 curvature: CurvatureMethod::HeightFunction,
+                contact_angles: scene.boundaries.contact_angle.radians(),
             }),
         };
         let numerics = &scene.numerics;

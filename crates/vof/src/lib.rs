@@ -93,6 +93,8 @@ pub use pressure::{
     Jacobi, Multigrid, PcgSolver, PoissonMatrix, PoissonOperator, Preconditioner,
     PreconditionerKind, PressureSolver, SolveInfo, SolveParams,
 };
-pub use surface_tension::{CurvatureMethod, SurfaceForce, SurfaceTension, capillary_dt};
+pub use surface_tension::{
+    CurvatureMethod, NEUTRAL_ANGLE, SurfaceForce, SurfaceTension, capillary_dt,
+};
 pub use timestep::{DtLimit, DtLimits, TimeStepControl};
 pub use two_phase::{TwoPhaseLimits, TwoPhaseModel, TwoPhaseStepInfo};

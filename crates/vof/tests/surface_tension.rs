@@ -341,6 +341,7 @@ fn drop_model(curvature: CurvatureMethod, n: usize) -> (TwoPhaseModel, Grid, f64
     m.set_surface_tension(SurfaceTension {
         coefficient: 1.0,
         curvature,
+        ..SurfaceTension::default()
     })
     .unwrap();
     (m, g, 0.5 * d)

@@ -398,6 +398,7 @@ fn run(
     m.set_surface_tension(SurfaceTension {
         coefficient: setup.sigma,
         curvature,
+        ..SurfaceTension::default()
     })
     .map_err(|e| e.to_string())?;
     let plic = scheme == Scheme::Geometric;

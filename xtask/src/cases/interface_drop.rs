@@ -146,6 +146,7 @@ pub(crate) fn run(
     m.set_surface_tension(SurfaceTension {
         coefficient: 1.0,
         curvature,
+        ..SurfaceTension::default()
     })
     .map_err(err)?;
     let h = g.h(Axis::X);

@@ -309,6 +309,67 @@ pub struct BoundarySpec {
     /// Patches overriding part of a side. Default none.
     #[serde(default)]
     pub patches: Vec<PatchSpec>,
+    /// Static contact angle of the walls of each side (degrees, measured through the
+    /// liquid). Default 90 everywhere, the neutral wall.
+    #[serde(default)]
+    pub contact_angle: ContactAngles,
+}
+
+/// Static contact angles (degrees, through the liquid) of the wall faces of each side:
+/// 90, the default, is neutral; below 90 the liquid wets the wall. Angles other than 90
+/// need `numerics.curvature: HeightFunction` and surface tension (Afkhami & Bussmann
+/// 2008), on sides whose kind is a wall.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactAngles {
+    /// Lowest-x side (degrees). Default 90.
+    #[serde(default)]
+    pub x_min: Option<f64>,
+    /// Highest-x side (degrees). Default 90.
+    #[serde(default)]
+    pub x_max: Option<f64>,
+    /// Lowest-y side (degrees). Default 90.
+    #[serde(default)]
+    pub y_min: Option<f64>,
+    /// Highest-y side (degrees). Default 90.
+    #[serde(default)]
+    pub y_max: Option<f64>,
+    /// Bottom side (degrees). Default 90.
+    #[serde(default)]
+    pub z_min: Option<f64>,
+    /// Top side (degrees). Default 90.
+    #[serde(default)]
+    pub z_max: Option<f64>,
+}
+
+impl ContactAngles {
+    /// The angle given for `side`, if any (degrees).
+    pub fn get(&self, side: Side) -> Option<f64> {
+        match side {
+            Side::XMin => self.x_min,
+            Side::XMax => self.x_max,
+            Side::YMin => self.y_min,
+            Side::YMax => self.y_max,
+            Side::ZMin => self.z_min,
+            Side::ZMax => self.z_max,
+        }
+    }
+
+    /// The angles of the six sides in radians, in the order of [`Side`] (90° where not
+    /// given).
+    pub fn radians(&self) -> [f64; 6] {
+        Side::ALL.map(|s| {
+            self.get(s)
+                .map_or(std::f64::consts::FRAC_PI_2, f64::to_radians)
+        })
+    }
+
+    /// Whether any side has an angle other than 90°.
+    pub fn any_set(&self) -> bool {
+        Side::ALL
+            .iter()
+            .any(|&s| self.get(s).is_some_and(|a| a != 90.0))
+    }
 }
 
 impl Default for BoundarySpec {
@@ -322,6 +383,7 @@ impl Default for BoundarySpec {
             z_min: None,
             z_max: None,
             patches: Vec::new(),
+            contact_angle: ContactAngles::default(),
         }
     }
 }
@@ -387,6 +449,31 @@ impl BoundarySpec {
                 );
             }
         }
+        c.at("contact_angle", |c| {
+            for side in Side::ALL {
+                let Some(deg) = self.contact_angle.get(side) else {
+                    continue;
+                };
+                let key = SIDE_KEYS[side as usize];
+                if !(deg > 0.0 && deg < 180.0) {
+                    c.error(key, format!("{deg}°; expected 0 < θ < 180"));
+                } else if deg != 90.0
+                    && !matches!(
+                        self.side_kind(side),
+                        BoundaryKind::NoSlipWall | BoundaryKind::FreeSlipWall
+                    )
+                {
+                    c.error(
+                        key,
+                        format!(
+                            "{deg}° on side {}, which is {}; expected a wall (NoSlipWall or FreeSlipWall)",
+                            side.name(),
+                            self.side_kind(side).to_patch_kind().name()
+                        ),
+                    );
+                }
+            }
+        });
         let mut placed: Vec<(usize, Side, [usize; 2], [usize; 2])> = Vec::new();
         c.at("patches", |c| {
             for (n, patch) in self.patches.iter().enumerate() {

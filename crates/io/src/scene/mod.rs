@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use sluice_mesh::{Boundaries, Grid, Patch, Side};
 
-pub use boundary::{BoundaryKind, BoundarySpec, PatchSpec, SideName, Speed};
+pub use boundary::{BoundaryKind, BoundarySpec, ContactAngles, PatchSpec, SideName, Speed};
 pub use coupling::{Coupling, DragLaw, VoidFractionMethod};
 pub use domain::Domain;
 pub use error::{Problem, SceneError};
@@ -130,6 +130,22 @@ impl Scene {
         });
         c.at("coupling", |c| self.coupling.check(c));
         c.at("numerics", |c| self.numerics.check(c));
+        if self.boundaries.contact_angle.any_set() {
+            if !self.has_surface_tension() {
+                c.error(
+                    "boundaries.contact_angle",
+                    "a contact angle other than 90° but no surface tension; expected fluids.surface_tension > 0 with a liquid and a gas",
+                );
+            } else if self.numerics.curvature != Curvature::HeightFunction {
+                c.error(
+                    "numerics.curvature",
+                    format!(
+                        "{:?} with a contact angle other than 90° in boundaries.contact_angle; expected HeightFunction, which imposes the angle",
+                        self.numerics.curvature
+                    ),
+                );
+            }
+        }
         if domain_ok {
             c.at("output", |c| self.output.check(c, &self.domain));
         }

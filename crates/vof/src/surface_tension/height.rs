@@ -47,6 +47,12 @@
 //! neighbouring column misses the drop (1–10 % of the interface cells at R/h = 16–8);
 //! in 2-D none at R/h ≥ 8. [`HeightStats`] counts how many cells took each route.
 //!
+//! At a wall the 3 (3×3) columns of a cell next to it reach past the wall face. The
+//! column beyond is not read from the ghosts but extrapolated from the adjacent one
+//! with the wall's static contact angle θ: `H_ghost = H + h cot θ` (Afkhami & Bussmann
+//! 2008, Int. J. Numer. Meth. Fluids 57:453; 2009, 61:827), which for θ = 90° is what
+//! the mirror ghosts give ([`HeightCurvature::with_contact_angles`]).
+//!
 //! Curvature is defined in interface cells only. Cells next to them (face neighbours
 //! along active axes) get the mean `κ` of their interface neighbours, so that
 //! [`HeightCurvature::curvature`] is meaningful there; the face force uses only the
@@ -56,7 +62,9 @@
 //! an empty cell.
 
 use rayon::prelude::*;
-use sluice_mesh::{Axis, Boundaries, CellField, Grid, MeshError, fill_ghosts, liquid_fraction_bc};
+use sluice_mesh::{
+    Axis, Boundaries, CellField, Grid, MeshError, PatchKind, Side, fill_ghosts, liquid_fraction_bc,
+};
 
 use super::curvature::CsfCurvature;
 
@@ -98,6 +106,8 @@ pub struct HeightStats {
 /// Work fields of the height-function curvature and its result.
 #[derive(Debug, Clone)]
 pub struct HeightCurvature {
+    /// `cot θ` of the static contact angle of the walls of each side (0 for 90°).
+    cot: [f64; 6],
     gamma: CellField,
     kappa: CellField,
     csf: CsfCurvature,
@@ -113,9 +123,27 @@ const FAILED: u8 = 3;
 const NEIGHBOURS: u8 = 4;
 
 impl HeightCurvature {
-    /// Work fields for `grid`.
+    /// Work fields for `grid`, with neutral (90°) walls.
     pub fn new(grid: &Grid) -> HeightCurvature {
+        HeightCurvature::with_contact_angles(grid, [std::f64::consts::FRAC_PI_2; 6])
+    }
+
+    /// Work fields for `grid` with the static contact angles `angles` (radians, through
+    /// the liquid, in the order of [`Side`]) at the wall faces of each side. A height
+    /// stencil that crosses a wall face (no-slip or free-slip) takes for the column
+    /// beyond it the adjacent interior column's height plus `h cot θ` (Afkhami &
+    /// Bussmann 2008, Int. J. Numer. Meth. Fluids 57:453), θ measured through the
+    /// liquid; with θ = 90° that is the mirror ghosts' height. Angles must lie in
+    /// (0, π); [`super::SurfaceTension::validate`] checks them.
+    pub fn with_contact_angles(grid: &Grid, angles: [f64; 6]) -> HeightCurvature {
         HeightCurvature {
+            cot: angles.map(|t| {
+                if t == std::f64::consts::FRAC_PI_2 {
+                    0.0
+                } else {
+                    1.0 / t.tan()
+                }
+            }),
             gamma: CellField::zeros(grid),
             kappa: CellField::zeros(grid),
             csf: CsfCurvature::new(grid),
@@ -139,12 +167,16 @@ impl HeightCurvature {
         fill_ghosts(&mut self.gamma, boundaries, time, liquid_fraction_bc)?;
         let grid = gamma.grid().clone();
         let g = &self.gamma;
+        let walls = Walls {
+            boundaries,
+            cot: self.cot,
+        };
         self.route.clear();
         (0..grid.cell_count())
             .into_par_iter()
             .map(|l| {
                 let [i, j, k] = grid.ijk(l);
-                cell_curvature(g, [i as isize, j as isize, k as isize])
+                cell_curvature(g, &walls, [i as isize, j as isize, k as isize])
             })
             .collect_into_vec(&mut self.route);
         let mut stats = HeightStats::default();
@@ -267,7 +299,7 @@ fn gamma_at(g: &CellField, mut c: [isize; 3]) -> f64 {
 
 /// The curvature of cell `c` and how it was found (`NOT_INTERFACE` with 0 outside the
 /// interface, `FAILED` with NaN where no axis has consistent heights).
-fn cell_curvature(g: &CellField, c: [isize; 3]) -> (f64, u8) {
+fn cell_curvature(g: &CellField, walls: &Walls, c: [isize; 3]) -> (f64, u8) {
     if !is_interface(g.get(c[0], c[1], c[2])) {
         return (0.0, NOT_INTERFACE);
     }
@@ -306,7 +338,7 @@ fn cell_curvature(g: &CellField, c: [isize; 3]) -> (f64, u8) {
     order.sort_by(|a, b| normal[b.index()].abs().total_cmp(&normal[a.index()].abs()));
     for (rank, &a) in order.iter().enumerate() {
         let u = if normal[a.index()] < 0.0 { 1 } else { -1 };
-        if let Some(k) = height_curvature(g, c, a, u, &active) {
+        if let Some(k) = height_curvature(g, walls, c, a, u, &active) {
             return (k, if rank == 0 { DOMINANT } else { OTHER });
         }
     }
@@ -333,6 +365,49 @@ fn for_offsets(tang: &[usize], mut f: impl FnMut([(usize, isize); 2], f64)) {
         }
         _ => unreachable!("at most two tangential axes"),
     }
+}
+
+/// The walls a height stencil may cross: the boundaries and `cot θ` per side.
+struct Walls<'a> {
+    boundaries: &'a Boundaries,
+    cot: [f64; 6],
+}
+
+/// The height (m) along axis `a` of the column through `q`, a cell of the stencil that
+/// may lie one cell outside the domain across the sides normal to the tangential axes.
+///
+/// Across a wall (no-slip or free-slip face) the column is not read from the ghosts but
+/// extrapolated from the adjacent interior column with the slope of the static contact
+/// angle θ (Afkhami & Bussmann 2008, Int. J. Numer. Meth. Fluids 57:453; 2009, 61:827):
+///
+/// `H_ghost = H_adjacent + h_b cot θ`,
+///
+/// θ measured through the liquid, heights towards the gas: a wetting wall (θ < 90°)
+/// lifts the interface at the wall. With θ = 90° this is the height the mirror ghosts
+/// give. Across other patches (inlets, outlets, periodic sides) the ghosts are read.
+fn wall_height(g: &CellField, walls: &Walls, q: [isize; 3], a: Axis, u: isize) -> Option<f64> {
+    let grid = g.grid();
+    let n = grid.cells();
+    let mut inside = q;
+    let mut lift = 0.0;
+    for b in Axis::ALL {
+        let i = b.index();
+        if i == a.index() || !grid.is_active(b) || (0..n[i] as isize).contains(&q[i]) {
+            continue;
+        }
+        let max = q[i] >= n[i] as isize;
+        let side = Side::new(b, max);
+        inside[i] = q[i].clamp(0, n[i] as isize - 1);
+        let [ub, vb] = b.others();
+        let t = [ub, vb].map(|x| inside[x.index()].clamp(0, n[x.index()] as isize - 1) as usize);
+        match walls.boundaries.kind_at(side, t) {
+            PatchKind::NoSlipWall | PatchKind::FreeSlipWall => {
+                lift += grid.h(b) * walls.cot[side as usize];
+            }
+            _ => inside[i] = q[i],
+        }
+    }
+    column_height(g, inside, a.index(), u).map(|y| y * grid.h(a) + lift)
 }
 
 /// The height (in cells, from the centre of the level of `c`, towards `u e_a`) of the
@@ -405,20 +480,20 @@ fn column_height(g: &CellField, c: [isize; 3], a: usize, u: isize) -> Option<f64
 /// `None` when a column is not consistent.
 fn height_curvature(
     g: &CellField,
+    walls: &Walls,
     c: [isize; 3],
     a: Axis,
     u: isize,
     active: &[Axis],
 ) -> Option<f64> {
     let grid = g.grid();
-    let ha = grid.h(a);
     let tang: Vec<Axis> = active.iter().copied().filter(|b| *b != a).collect();
     let height = |t: &[(Axis, isize)]| {
         let mut q = c;
         for (b, d) in t {
             q[b.index()] += d;
         }
-        column_height(g, q, a.index(), u).map(|y| y * ha)
+        wall_height(g, walls, q, a, u)
     };
     match tang.as_slice() {
         [] => None,

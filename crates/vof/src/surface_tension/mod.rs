@@ -67,6 +67,9 @@ impl Default for CurvatureMethod {
     }
 }
 
+/// The neutral static contact angle, 90° (zero-gradient γ at the wall).
+pub const NEUTRAL_ANGLE: f64 = std::f64::consts::FRAC_PI_2;
+
 /// The surface-tension parameters of a two-phase flow.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SurfaceTension {
@@ -74,6 +77,14 @@ pub struct SurfaceTension {
     pub coefficient: f64,
     /// The curvature estimate.
     pub curvature: CurvatureMethod,
+    /// Static contact angle θ (radians, measured through the liquid) at the wall faces
+    /// of each side of the box, in the order of [`Side`] (x−, x+, y−, y+, z−, z+);
+    /// π/2, the default, is the neutral wall. Other angles need
+    /// [`CurvatureMethod::HeightFunction`], which imposes them through the heights of
+    /// the columns across the wall (Afkhami & Bussmann 2008; see
+    /// [`height::HeightCurvature::with_contact_angles`]); inlets, outlets and periodic
+    /// sides have none.
+    pub contact_angles: [f64; 6],
 }
 
 impl Default for SurfaceTension {
@@ -82,6 +93,7 @@ impl Default for SurfaceTension {
         SurfaceTension {
             coefficient: 0.0,
             curvature: CurvatureMethod::default(),
+            contact_angles: [NEUTRAL_ANGLE; 6],
         }
     }
 }
@@ -92,6 +104,7 @@ impl SurfaceTension {
         SurfaceTension {
             coefficient,
             curvature: CurvatureMethod::default(),
+            contact_angles: [NEUTRAL_ANGLE; 6],
         }
     }
 
@@ -114,6 +127,20 @@ impl SurfaceTension {
             return Err(FlowError::InvalidInput(format!(
                 "prescribed curvature {k} 1/m; expected a finite number"
             )));
+        }
+        for (side, &theta) in Side::ALL.iter().zip(&self.contact_angles) {
+            if !(theta > 0.0 && theta < std::f64::consts::PI) {
+                return Err(FlowError::InvalidInput(format!(
+                    "contact angle {theta} rad at side {side:?}; expected 0 < θ < π"
+                )));
+            }
+            if theta != NEUTRAL_ANGLE && self.curvature != CurvatureMethod::HeightFunction {
+                return Err(FlowError::InvalidInput(format!(
+                    "contact angle {:.1}° at side {side:?} needs height-function curvature; {:?} imposes only 90°",
+                    theta.to_degrees(),
+                    self.curvature
+                )));
+            }
         }
         Ok(())
     }
@@ -155,7 +182,7 @@ impl SurfaceForce {
             params,
             csf: CsfCurvature::new(grid),
             heights: (params.curvature == CurvatureMethod::HeightFunction)
-                .then(|| HeightCurvature::new(grid)),
+                .then(|| HeightCurvature::with_contact_angles(grid, params.contact_angles)),
             gamma: CellField::zeros(grid),
             kappa: CellField::zeros(grid),
             force: StaggeredVector::zeros(grid),
@@ -187,9 +214,10 @@ impl SurfaceForce {
             }
             CurvatureMethod::Prescribed(k) => self.kappa.fill(k),
             CurvatureMethod::HeightFunction => {
-                let hf = self
-                    .heights
-                    .get_or_insert_with(|| HeightCurvature::new(gamma.grid()));
+                let angles = self.params.contact_angles;
+                let hf = self.heights.get_or_insert_with(|| {
+                    HeightCurvature::with_contact_angles(gamma.grid(), angles)
+                });
                 let k = hf.compute(&self.gamma, boundaries, time)?;
                 self.kappa.copy_from(k)?;
             }

@@ -1,5 +1,7 @@
 //! Set-ups shared by the interface tests: a disc of liquid and a discretely
 //! divergence-free face flux, on a 2-D grid in the x–z plane with square cells.
+// Each test binary uses a subset of these.
+#![allow(dead_code)]
 
 use sluice_mesh::{Axis, CellField, Grid, StaggeredVector, Vec3};
 
