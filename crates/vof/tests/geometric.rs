@@ -418,34 +418,110 @@ fn translated_sphere_3d_is_bounded_and_conserved() {
     let n = 16;
     let g = Grid::from_extent([0.0; 3], [1.0; 3], [n, n, n]).unwrap();
     let b = periodic(&g);
-    let h = 1.0 / n as f64;
     let mut flux = StaggeredVector::zeros(&g);
     flux.x.fill(1.0);
     flux.y.fill(-0.7);
     flux.z.fill(0.4);
     for method in [NormalMethod::Mixed, NormalMethod::Youngs] {
-        let mut gamma = CellField::from_fn(&g, |x: Vec3| {
-            let mut inside = 0;
-            for a in 0..6 {
-                for bb in 0..6 {
-                    for c in 0..6 {
-                        let p = [a, bb, c].map(|s| (s as f64 + 0.5) / 6.0 * h - 0.5 * h);
-                        let d = (x.x + p[0] - 0.4).powi(2)
-                            + (x.y + p[1] - 0.5).powi(2)
-                            + (x.z + p[2] - 0.6).powi(2);
-                        if d < 0.25f64.powi(2) {
-                            inside += 1;
-                        }
-                    }
-                }
-            }
-            inside as f64 / 216.0
-        });
+        let mut gamma = sphere(&g, [0.4, 0.5, 0.6], 0.25);
         let mut s = scheme(&g, method);
         let dt = s.max_dt(&flux, None).dt;
         let r = run(&mut s, &mut gamma, &b, &flux, dt, 60);
         r.assert_bounded_and_conserved();
     }
+}
+
+/// The cell fractions of the sphere of radius `r` about `c` by a 6³ midpoint rule.
+fn sphere(g: &Grid, c: [f64; 3], r: f64) -> CellField {
+    let h = g.h(sluice_mesh::Axis::X);
+    CellField::from_fn(g, |x: Vec3| {
+        let mut inside = 0;
+        for a in 0..6 {
+            for bb in 0..6 {
+                for cc in 0..6 {
+                    let p = [a, bb, cc].map(|s| (s as f64 + 0.5) / 6.0 * h - 0.5 * h);
+                    let d = (x.x + p[0] - c[0]).powi(2)
+                        + (x.y + p[1] - c[1]).powi(2)
+                        + (x.z + p[2] - c[2]).powi(2);
+                    if d < r * r {
+                        inside += 1;
+                    }
+                }
+            }
+        }
+        inside as f64 / 216.0
+    })
+}
+
+/// 3-D rotation: a sphere of radius 0.15 whose centre is 0.2 from the axis, carried one
+/// revolution by the solid-body rotation ω × (x − ½) about the oblique axis
+/// ω ∝ (1, 2, 3) (each face flux is independent of the face's own coordinate, so the
+/// field is discretely divergence-free and periodic). Every sweep direction and all
+/// three normal components are exercised. Bounded and conserved to round-off; the
+/// shape error `E1 = Σ|γ − γ₀|h³`, relative to the sphere's volume, falls at least
+/// at first order from 16³ to 32³ with the mixed normals, and the mixed normals are no
+/// worse than Youngs' at 32³ (Aulisa et al. 2007). Measured: mixed 0.177 (16³, R/h =
+/// 2.4) and 0.0382 (32³), order 2.2; Youngs 0.0400 at 32³.
+#[test]
+fn rotated_sphere_3d_is_bounded_and_conserved() {
+    let axis = {
+        let w = [1.0, 2.0, 3.0];
+        let norm: f64 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+        w.map(|c: f64| c / norm.sqrt())
+    };
+    // Unit angular speed: one revolution in 2π.
+    let omega = axis;
+    // A centre 0.2 from the axis through (½, ½, ½): ½ + 0.2 e with e ⟂ ω.
+    let e = {
+        let t = [axis[1], -axis[0], 0.0];
+        let n = (t[0] * t[0] + t[1] * t[1]).sqrt();
+        [t[0] / n, t[1] / n, 0.0]
+    };
+    let centre = [0.5 + 0.2 * e[0], 0.5 + 0.2 * e[1], 0.5 + 0.2 * e[2]];
+    let r = 0.15;
+    let volume = 4.0 / 3.0 * PI * r * r * r;
+    let mut e1 = Vec::new();
+    for (n, methods) in [
+        (16, &[NormalMethod::Mixed][..]),
+        (32, &[NormalMethod::Mixed, NormalMethod::Youngs][..]),
+    ] {
+        let g = Grid::from_extent([0.0; 3], [1.0; 3], [n, n, n]).unwrap();
+        let b = periodic(&g);
+        let h = 1.0 / n as f64;
+        // u = ω × (x − ½) at the face centres (the flux per unit area).
+        let mut flux = StaggeredVector::zeros(&g);
+        flux.x.par_set_interior(|[_, j, k]| {
+            let (y, z) = ((j as f64 + 0.5) * h - 0.5, (k as f64 + 0.5) * h - 0.5);
+            omega[1] * z - omega[2] * y
+        });
+        flux.y.par_set_interior(|[i, _, k]| {
+            let (x, z) = ((i as f64 + 0.5) * h - 0.5, (k as f64 + 0.5) * h - 0.5);
+            omega[2] * x - omega[0] * z
+        });
+        flux.z.par_set_interior(|[i, j, _]| {
+            let (x, y) = ((i as f64 + 0.5) * h - 0.5, (j as f64 + 0.5) * h - 0.5);
+            omega[0] * y - omega[1] * x
+        });
+        let gamma0 = sphere(&g, centre, r);
+        for &method in methods {
+            let mut gamma = gamma0.clone();
+            let mut s = scheme(&g, method);
+            let dt_max = s.max_dt(&flux, None).dt;
+            let steps = (2.0 * PI / dt_max).ceil() as usize;
+            let dt = 2.0 * PI / steps as f64;
+            let run = run(&mut s, &mut gamma, &b, &flux, dt, steps);
+            run.assert_bounded_and_conserved();
+            let err =
+                gamma.par_sum(|[i, j, k], v| (v - gamma0.get(i, j, k)).abs()) * h.powi(3) / volume;
+            println!("{method:?} {n}³: E1/V = {err:.3e} after one revolution ({steps} steps)");
+            e1.push((n, method, err));
+        }
+    }
+    let (coarse, fine, youngs) = (e1[0].2, e1[1].2, e1[2].2);
+    let order = (coarse / fine).log2();
+    println!("mixed normals: observed order {order:.2}");
+    assert!(order >= 1.0, "order {order}");
+    assert!(fine <= youngs, "mixed {fine:e} vs Youngs {youngs:e}");
 }
 
 /// A time-varying fluid fraction ε < 1 (a porous blob that breathes) with a
