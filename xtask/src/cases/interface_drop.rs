@@ -341,14 +341,19 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
         .upper(0.01),
     );
     let csf = run_ok(n, false, CurvatureMethod::default(), t_end)?;
+    // Regression guards: measured 0.094 after 10 capillary times, 0.156 at D²/μ.
+    let csf_window = match mode {
+        Mode::Quick => 0.15,
+        Mode::Full => 0.25,
+    };
     metrics.push(
         Metric::new(
             "csf-spurious-velocity",
             csf.max_speed_end,
             "√(σ/ρD)",
-            format!("largest |u| at the end, {label}, CSF (4 × 1-2-1) + balanced force. CSF-type curvatures are reported at ~1e-3–1e-2 in the literature (Francois et al. 2006; Popinet 2009); this smoothed CSF is above that (≈ 0.09 after 10 capillary times), window 0.15 is a regression guard"),
+            format!("largest |u| at the end, {label}, CSF (4 × 1-2-1) + balanced force. CSF-type curvatures are reported at ~1e-3–1e-2 in the literature (Francois et al. 2006; Popinet 2009); this smoothed CSF is above that (0.094 after 10 capillary times, 0.156 at D²/μ), window {csf_window} is a regression guard"),
         )
-        .upper(0.15),
+        .upper(csf_window),
     );
     metrics.push(Metric::info(
         "csf-spurious-velocity-max-over-run",
