@@ -21,8 +21,11 @@ use sluice_vof::{
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Columns of the fluid diagnostics CSV, with units.
-pub const FLOW_DIAGNOSTICS: [(&str, &str); 8] = [
+/// Columns of the fluid diagnostics CSV, with units. `curvature_fallback` is the
+/// fraction of interface cells whose height-function curvature came from their
+/// neighbours or CSF rather than their own heights (0 without height functions): a
+/// value that climbs towards 1 marks an interface breaking up below the grid scale.
+pub const FLOW_DIAGNOSTICS: [(&str, &str); 9] = [
     ("t", "s"),
     ("steps", "1"),
     ("dt", "s"),
@@ -31,6 +34,7 @@ pub const FLOW_DIAGNOSTICS: [(&str, &str); 8] = [
     ("pressure_iterations", "1"),
     ("pressure_residual", "1"),
     ("gamma_overshoot", "1"),
+    ("curvature_fallback", "1"),
 ];
 
 /// Sub-samples per active axis of a cell when the initial liquid fraction is set from
@@ -425,6 +429,13 @@ impl FlowSimulation {
                 (-i.interface.min).max(i.interface.max - 1.0).max(0.0),
             )
         });
+        let fallback = self
+            .model
+            .surface_force()
+            .and_then(|f| f.height_stats())
+            .map_or(0.0, |s| {
+                (s.neighbour_mean + s.csf_fallback) as f64 / s.interface_cells.max(1) as f64
+            });
         self.diagnostics.append(&[
             t,
             self.model.flow().steps() as f64,
@@ -434,6 +445,7 @@ impl FlowSimulation {
             iterations,
             residual,
             overshoot,
+            fallback,
         ])?;
         if let Some((csv, cells)) = &mut self.probes {
             let mut row = vec![t];
