@@ -345,14 +345,10 @@ pub struct ContactAngles {
 impl ContactAngles {
     /// The angle given for `side`, if any (degrees).
     pub fn get(&self, side: Side) -> Option<f64> {
-        match side {
-            Side::XMin => self.x_min,
-            Side::XMax => self.x_max,
-            Side::YMin => self.y_min,
-            Side::YMax => self.y_max,
-            Side::ZMin => self.z_min,
-            Side::ZMax => self.z_max,
-        }
+        // In the order of `Side`, as `SIDE_KEYS`.
+        [
+            self.x_min, self.x_max, self.y_min, self.y_max, self.z_min, self.z_max,
+        ][side as usize]
     }
 
     /// The angles of the six sides in radians, in the order of [`Side`] (90° where not
