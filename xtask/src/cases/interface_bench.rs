@@ -11,7 +11,7 @@
 use sluice_vof::CurvatureMethod;
 
 use super::interface::single_vortex_runs;
-use super::interface_drop::{D, LAPLACE};
+use super::interface_drop::{D, LAPLACE, QUICK_CAPILLARY_TIMES};
 use crate::bench::{BenchCase, BenchResult, Figure};
 
 /// The unit of the figures whose x axis is the wall time (see
@@ -64,8 +64,8 @@ fn vortex(quick: bool) -> BenchResult {
 
 fn static_drop(quick: bool) -> BenchResult {
     let sizes: &[usize] = if quick { &[16, 32] } else { &[16, 32, 64] };
-    // 10 capillary times √(ρD³/σ), as the quick validation case.
-    let t_end = 10.0 * D.powf(1.5);
+    // As long as the quick validation case, in capillary times √(ρD³/σ).
+    let t_end = QUICK_CAPILLARY_TIMES * D.powf(1.5);
     let mut rows = Vec::new();
     for &n in sizes {
         for (label, curvature) in [
@@ -102,8 +102,8 @@ fn rising_bubble(quick: bool) -> BenchResult {
     let mut rows = Vec::new();
     for &n in sizes {
         for r in super::interface_bubble::bench_runs(n)? {
-            match (r.error, &r.failure) {
-                (Some(e), _) => {
+            match r.deviation {
+                Ok(e) => {
                     eprintln!(
                         "    {} h = 1/{n}: deviation {:.3e} in {:.1} s",
                         r.label, e, r.seconds
@@ -115,7 +115,7 @@ fn rising_bubble(quick: bool) -> BenchResult {
                         unit: BUBBLE_UNIT,
                     });
                 }
-                (None, f) => eprintln!("    {} h = 1/{n}: stopped ({f:?}); not charted", r.label),
+                Err(f) => eprintln!("    {} h = 1/{n}: stopped ({f}); not charted", r.label),
             }
         }
     }

@@ -792,13 +792,12 @@ fn curvature_label(c: CurvatureMethod) -> String {
 
 /// A case-1 run of `cargo xtask bench interface`: the largest relative deviation from
 /// MooNMD level 4 of the maximum rise velocity, the minimum circularity and the centroid
-/// height at t = 3 (`None` for a run that stopped), and the wall time.
+/// height at t = 3 (or the error that stopped the run), and the wall time.
 pub(crate) struct BenchRun {
     /// `scheme+curvature`, e.g. `geometric+hf`.
     pub label: String,
-    pub error: Option<f64>,
+    pub deviation: Result<f64, String>,
     pub seconds: f64,
-    pub failure: Option<String>,
 }
 
 /// The four scheme and curvature pairs of case 1 at h = 1/`n` to t = 3.
@@ -815,20 +814,22 @@ pub(crate) fn bench_runs(n: usize) -> Result<Vec<BenchRun>, String> {
         let series = |f: fn(&Sample) -> f64| -> Vec<(f64, f64)> {
             r.samples.iter().map(|s| (s.t, f(s))).collect()
         };
-        let error = r.failure.is_none().then(|| {
-            let (_, u) = extremum(&series(|s| s.rise_velocity), 1.0);
-            let (_, c) = extremum(&series(|s| s.circularity), -1.0);
-            let z = at_time(&series(|s| s.centroid), t_end);
-            [(u, u_ref), (c, c_ref), (z, z_ref)]
-                .into_iter()
-                .map(|(v, r)| ((v - r) / r).abs())
-                .fold(0.0, f64::max)
-        });
+        let deviation = match &r.failure {
+            Some(f) => Err(f.clone()),
+            None => Ok({
+                let (_, u) = extremum(&series(|s| s.rise_velocity), 1.0);
+                let (_, c) = extremum(&series(|s| s.circularity), -1.0);
+                let z = at_time(&series(|s| s.centroid), t_end);
+                [(u, u_ref), (c, c_ref), (z, z_ref)]
+                    .into_iter()
+                    .map(|(v, r)| ((v - r) / r).abs())
+                    .fold(0.0, f64::max)
+            }),
+        };
         out.push(BenchRun {
             label: format!("{}+{}", scheme.name(), curvature_name(curvature)),
-            error,
+            deviation,
             seconds: r.seconds,
-            failure: r.failure,
         });
     }
     Ok(out)

@@ -507,7 +507,7 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
 }
 
 /// How long the quick run lasts, in capillary times `√(ρD³/σ)`.
-const QUICK_CAPILLARY_TIMES: f64 = 10.0;
+pub(crate) const QUICK_CAPILLARY_TIMES: f64 = 10.0;
 /// Regression window of the quick 3-D HF run (16³, D/h = 12.8, 1 capillary time:
 /// measured 2.6e-4; before the columns were bounded, 7e-2).
 const HF3_QUICK_WINDOW: f64 = 1e-3;
