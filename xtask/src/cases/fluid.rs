@@ -800,6 +800,42 @@ pub(crate) fn mean_deviation(
     sum / n
 }
 
+/// The window of T over which the surge front's speed is fitted: after the collapse
+/// (the front has left the column's foot by T ≈ 1.5) and before it nears the far wall.
+pub(crate) const FRONT_SPEED_WINDOW: (f64, f64) = (1.5, 3.0);
+
+/// The least-squares slope dZ/dT of the points of `front` with T in
+/// [`FRONT_SPEED_WINDOW`]: the surge front's speed in Martin & Moyce's units, which does
+/// not depend on when the gate opened (the time shift moves the curve, not its slope).
+pub(crate) fn front_speed(front: &[(f64, f64)]) -> f64 {
+    let (lo, hi) = FRONT_SPEED_WINDOW;
+    let pts: Vec<(f64, f64)> = front
+        .iter()
+        .copied()
+        .filter(|p| p.0 >= lo && p.0 <= hi)
+        .collect();
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+    sxy / sxx
+}
+
+/// The time shift in [0, 0.5] (steps of 0.005) that minimises the mean front deviation
+/// over the points with T ≤ 3, and that deviation: how far the simulated front is from
+/// the experiment once the gate's opening time is fitted rather than assumed.
+pub(crate) fn best_shift(sim: &[(f64, f64)], reference: &[(f64, f64)]) -> (f64, f64) {
+    (0..=100)
+        .map(|k| {
+            let s = 0.005 * k as f64;
+            (s, mean_deviation(sim, reference, s, 3.0))
+        })
+        .fold((0.0, f64::INFINITY), |b, x| if x.1 < b.1 { x } else { b })
+}
+
 fn dam_break(mode: Mode) -> Result<Outcome, String> {
     // Window: the reference tables extend to T = 3.33 (front) and τ = 7.4 (height);
     // the front is compared for T ≤ 3 (before it nears the far wall at Z = 8) and the
@@ -843,6 +879,42 @@ fn dam_break(mode: Mode) -> Result<Outcome, String> {
         // at a/10 and a/20 at sluice's 0.3: most of its lead is the damping of its
         // larger steps. The geometric scheme gives the same figures as this one.
         metrics.push(if idx == finest { m.upper(0.1) } else { m });
+        let speed = front_speed(&r.front);
+        let speed_ref = front_speed(&front_ref);
+        let m = Metric::new(
+            format!("{tag}-front-speed"),
+            speed,
+            "1",
+            "Martin & Moyce (1952) Table 2: least-squares dZ/dT over 1.5 ≤ T ≤ 3",
+        )
+        .reference(speed_ref);
+        // Window ±5 % at the finest grid: the table's Z is read on a 1/9 grid, which
+        // leaves the slope of its nine points over ΔT = 1.5 uncertain by about 3 %. The
+        // speed does not depend on the gate's opening time, so it tests the flow where
+        // the shifted error mostly tests the shift. Measured at a/10, a/20, a/40: 1.345,
+        // 1.339, 1.358 against the experiment's 1.324 (+1.6 %, +1.1 %, +2.6 %);
+        // interFoam with the tutorial's settings 1.268 and 1.282 at a/20 and a/40
+        // (−4.2 %, −3.2 %). Its slower front is what puts it nearer the experiment at
+        // the fixed shift: with the shift fitted to each code, sluice's mean |ΔZ| is
+        // 0.031 and 0.029 (shifts 0.23, 0.24), interFoam's 0.052 and 0.049 (0.19, 0.17).
+        metrics.push(if idx == finest {
+            m.lower(0.95 * speed_ref).upper(1.05 * speed_ref)
+        } else {
+            m
+        });
+        let (s_best, dz_best) = best_shift(&r.front, &front_ref);
+        metrics.push(Metric::info(
+            format!("{tag}-best-shift"),
+            s_best,
+            "1",
+            "the T shift in [0, 0.5] that minimises the mean |dZ| for T ≤ 3",
+        ));
+        metrics.push(Metric::info(
+            format!("{tag}-mean-dZ-best-shift"),
+            dz_best,
+            "1",
+            src_front,
+        ));
         metrics.push(Metric::info(
             format!("{tag}-mean-dH-raw"),
             dh_raw,

@@ -11,7 +11,9 @@ use std::time::Instant;
 use sluice_mesh::{CellField, Grid};
 use sluice_vof::{AlgebraicParams, Forcing, TimeStepControl, TwoPhaseModel};
 
-use super::fluid::{Scheme, dam_break_setup, martin_moyce_front, mean_deviation, run_dam_break};
+use super::fluid::{
+    Scheme, dam_break_setup, front_speed, martin_moyce_front, mean_deviation, run_dam_break,
+};
 use super::interfoam;
 use crate::bench::{BenchCase, BenchResult, Figure};
 
@@ -143,7 +145,8 @@ fn dam_break_3d(quick: bool) -> BenchResult {
 /// time of the whole run, set-up included), the ratio per core, the ratio of
 /// times to solution (each at its own stable step: interFoam's tutorial Courant number
 /// 1, sluice's 0.3), and the mean front deviation |ΔZ| over Martin & Moyce's points with
-/// T ≤ 3, with the customary shift of T by +0.175.
+/// T ≤ 3, with the customary shift of T by +0.175, and the front speeds dZ/dT over
+/// 1.5 ≤ T ≤ 3 (which the shift does not change) beside the experiment's.
 fn interfoam_bench(quick: bool) -> BenchResult {
     let Some(exe) = interfoam::find() else {
         eprintln!(
@@ -251,6 +254,16 @@ fn interfoam_bench(quick: bool) -> BenchResult {
                 "cell-steps/s",
             ),
             fig(
+                format!("interfoam front speed dZ/dT a/{c}"),
+                front_speed(&foam.front),
+                "1",
+            ),
+            fig(
+                format!("sluice front speed dZ/dT a/{c}"),
+                front_speed(&ours.front),
+                "1",
+            ),
+            fig(
                 format!("interfoam front mean |dZ| raw a/{c}"),
                 mean_deviation(&foam.front, &reference, 0.0, 3.0),
                 "mean |dZ|",
@@ -261,6 +274,13 @@ fn interfoam_bench(quick: bool) -> BenchResult {
                 "mean |dZ|",
             ),
         ]);
+        if c == sizes[0] {
+            rows.push(fig(
+                "Martin & Moyce front speed dZ/dT (experiment)".into(),
+                front_speed(&reference),
+                "1",
+            ));
+        }
     }
     Ok(rows)
 }
