@@ -22,7 +22,7 @@ use sluice_mesh::{
     velocity_bc,
 };
 
-use crate::momentum::{AdvectionScheme, advection, mass_flux_advection, viscous};
+use crate::momentum::{AdvectionScheme, advection, mass_flux_advection, viscous, viscous_rate};
 use crate::projection::{
     PredictorTerms, correct, face_flux, predict, pressure_coefficient, unknown_faces,
 };
@@ -356,7 +356,6 @@ impl FlowModel {
     pub fn max_dt(&self) -> DtLimits {
         let h = self.grid.spacing();
         let mut rate = 0.0;
-        let mut inv_h2 = 0.0;
         for axis in Axis::ALL {
             if !self.grid.is_active(axis) {
                 continue;
@@ -368,19 +367,17 @@ impl FlowModel {
                 Axis::Z => self.velocity.z.interior_max_abs(),
             };
             rate += umax / h[a];
-            inv_h2 += 1.0 / (h[a] * h[a]);
         }
-        let mut nu_max: f64 = 0.0;
-        self.viscosity.for_each_interior(|[i, j, k], mu| {
-            nu_max = nu_max.max(mu / self.density.get(i, j, k));
-        });
+        let stiffness = viscous_rate(&self.viscosity, &self.rho_face);
         let advective = if rate > 0.0 {
             self.params.cfl / rate
         } else {
             f64::INFINITY
         };
-        let viscous = if nu_max > 0.0 && inv_h2 > 0.0 {
-            self.params.viscous_safety / (2.0 * nu_max * inv_h2)
+        // `4S / r`: with S = ½ the Gershgorin bound 2/r itself, which for uniform fluid
+        // is the classical `S / (2ν Σ h⁻²)`.
+        let viscous = if stiffness > 0.0 {
+            4.0 * self.params.viscous_safety / stiffness
         } else {
             f64::INFINITY
         };

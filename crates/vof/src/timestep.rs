@@ -5,8 +5,13 @@
 //!
 //! * advective (Courant): `Δt ≤ C / Σ_a (max|u_a| / h_a)`, `C` = [`FlowParams::cfl`]
 //!   (explicit TVD advection with forward Euler is stable for `C ≤ 1/2` per axis sum);
-//! * viscous (explicit stress): `Δt ≤ S / (2 ν_max Σ_a h_a⁻²)`, `ν = μ/ρ`,
-//!   `S` = [`FlowParams::viscous_safety`] (the normal stress carries `2μ`, hence `S ≤ 1/2`).
+//! * viscous (explicit stress): `Δt ≤ 4S / max_f r_f`, `r_f` the Gershgorin bound of the
+//!   viscous operator's row of velocity control volume `f` over its density
+//!   ([`crate::momentum::viscous::viscous_rate`]), `S` = [`FlowParams::viscous_safety`]
+//!   (`S ≤ 1/2`). For uniform fluid this is the classical `S / (2ν Σ_a h_a⁻²)`,
+//!   `ν = μ/ρ`; at an interface between a viscous liquid and a light gas it is set by
+//!   the gas control volumes whose edge viscosities carry the liquid's μ, which the
+//!   cell-wise ν misses (a glycerol column under air blew up at the cell-wise bound).
 //!
 //! A step is chosen before it is taken from the state at its start, so a step never
 //! breaks a limit it knew of; [`TimeStepControl`] adds the growth bound (Basilisk's

@@ -16,7 +16,7 @@ pub mod viscous;
 
 pub use advection::{AdvectionScheme, advection};
 pub use consistent::{control_volume_mass_change, mass_flux_advection};
-pub use viscous::viscous;
+pub use viscous::{viscous, viscous_rate};
 
 use sluice_mesh::{Field, Location};
 

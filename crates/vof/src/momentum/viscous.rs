@@ -73,3 +73,86 @@ fn viscous_axis<L: FaceLocation>(u: &FaceVelocity, mu: &CellField, out: &mut Fie
         total
     });
 }
+
+/// The largest stiffness of the explicit viscous term over the velocity control volumes
+/// (s⁻¹), from which [`crate::FlowModel::max_dt`] takes the viscous step limit.
+///
+/// The term is `M⁻¹K u`, `K` the symmetric matrix of the stencil of [`viscous`] (cell μ
+/// for the normal stress, the four-cell edge means μ_e for the shear) and `M` the
+/// diagonal of the face densities `rho`. Its eigenvalues are those of the symmetric
+/// `M^{-1/2} K M^{-1/2}`, so by Gershgorin's theorem they lie within
+/// `r_f = (K_ff + Σ_g |K_fg| √(ρ_f/ρ_g)) / ρ_f` of the origin for some control volume `f`,
+/// and forward Euler is stable for `Δt ≤ 2 / max_f r_f`. With uniform μ and ρ on a cubic
+/// grid this is the classical `Δt ≤ 1 / (4ν Σ_a h_a⁻²)`. Where a viscous liquid meets a
+/// light gas the gas control volumes next to the interface bind: their edge viscosities
+/// carry the liquid's μ while their density is the gas's, a stiff mode that a bound from
+/// the cell-wise ν = μ/ρ misses (a glycerol column under air blew up at that bound). The
+/// √(ρ_f/ρ_g) scaling keeps the heavy neighbours of such a control volume, which barely
+/// move, from counting at full weight. A neighbour outside the domain (a ghost) counts
+/// with the density of `f`.
+pub fn viscous_rate(mu: &CellField, rho: &FaceVelocity) -> f64 {
+    rate_axis(mu, rho, &rho.x)
+        .max(rate_axis(mu, rho, &rho.y))
+        .max(rate_axis(mu, rho, &rho.z))
+}
+
+fn rate_axis<L: FaceLocation>(mu: &CellField, rho_all: &FaceVelocity, rho: &Field<L>) -> f64 {
+    let grid = rho.grid();
+    let a = L::AXIS.index();
+    if !grid.is_active(L::AXIS) {
+        return 0.0;
+    }
+    let m = View::new(mu);
+    let r = [
+        View::new(&rho_all.x),
+        View::new(&rho_all.y),
+        View::new(&rho_all.z),
+    ];
+    let h = grid.spacing();
+    let active = Axis::ALL.map(|b| grid.is_active(b));
+    let mut worst: f64 = 0.0;
+    rho.for_each_interior(|f, rho_f| {
+        // √(ρ_f/ρ_g) of the sample at storage position `p` of component `c`.
+        let weight = |c: usize, p: isize| {
+            let rg = r[c].get(p);
+            if rg > 0.0 && rg.is_finite() {
+                (rho_f / rg).sqrt()
+            } else {
+                1.0
+            }
+        };
+        let (pm, sma) = (m.index(f), m.stride(a));
+        let (pa, sra) = (r[a].index(f), r[a].stride(a));
+        // Normal stress: 2μ/h_a² to the neighbours along a, through the two cells.
+        let (mu_lo, mu_hi) = (m.get(pm - sma), m.get(pm));
+        let na = 2.0 / (h[a] * h[a]);
+        let mut diag = na * (mu_lo + mu_hi);
+        let mut off = na * (mu_lo * weight(a, pa - sra) + mu_hi * weight(a, pa + sra));
+        for b in 0..3 {
+            if b == a || !active[b] {
+                continue;
+            }
+            let smb = m.stride(b);
+            let edge = |lo: isize| {
+                let e = pm + lo * smb;
+                let below = e - smb;
+                0.25 * (m.get(e) + m.get(below) + m.get(e - sma) + m.get(below - sma))
+            };
+            let (e_lo, e_hi) = (edge(0), edge(1));
+            let nb = 1.0 / (h[b] * h[b]);
+            let srb = r[a].stride(b);
+            // Shear of u_a along b: the neighbours of f across its two b-edges.
+            diag += nb * (e_lo + e_hi);
+            off += nb * (e_lo * weight(a, pa - srb) + e_hi * weight(a, pa + srb));
+            // Cross coupling to u_b on the four b-faces around those edges.
+            let (pb, sbb, sba) = (r[b].index(f), r[b].stride(b), r[b].stride(a));
+            let nab = 1.0 / (h[a] * h[b]);
+            for (lo, mu_e) in [(0, e_lo), (1, e_hi)] {
+                let q = pb + lo * sbb;
+                off += nab * mu_e * (weight(b, q) + weight(b, q - sba));
+            }
+        }
+        worst = worst.max((diag + off) / rho_f);
+    });
+    worst
+}
