@@ -89,6 +89,7 @@
 //! [`output::CsvSeries`] (append-only CSV with units). Every VTK and `.pvd` file is
 //! written to a temporary file in the same directory and renamed.
 
+pub mod checkpoint;
 pub mod output;
 pub mod scene;
 

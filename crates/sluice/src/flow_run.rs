@@ -8,8 +8,10 @@
 //! the residual); the residual history of a failed solve is written to
 //! `pressure-residuals.csv` beside the output. Files already written stay intact.
 
+use crate::checkpoint::{RunMeta, flow_checkpoint, flow_checkpoint_path, read_flow_checkpoint};
 use crate::{Plan, RunError};
 use sluice_io::Scene;
+use sluice_io::checkpoint::{Checkpoint, CheckpointError};
 use sluice_io::output::{CsvSeries, FieldData, OutputError, VtkSeries};
 use sluice_io::scene::{Curvature, FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
 use sluice_mesh::{Axis, CellField, Grid, Vec3};
@@ -77,6 +79,12 @@ pub struct FlowSimulation {
     last_output: f64,
     last_dt: f64,
     notices: Vec<String>,
+    /// Simulated time between checkpoints (s), from `output.checkpoint_interval`.
+    checkpoint_every: Option<f64>,
+    /// Time of the last checkpoint written or restarted from (s).
+    last_checkpoint: Option<f64>,
+    /// The controller's last step when the run continues a checkpoint.
+    resumed_dt: Option<Option<f64>>,
 }
 
 /// The initial liquid fraction of every cell from the scene's liquid regions (their
@@ -114,6 +122,21 @@ impl FlowSimulation {
     /// gas, a liquid and no particles. Output goes to the scene's output directory; an
     /// earlier run's series there is replaced.
     pub fn new(scene: Scene, origin: &str) -> Result<FlowSimulation, RunError> {
+        FlowSimulation::build(scene, origin, false)
+    }
+
+    /// Builds the run of `scene` continued from the checkpoint in its output directory
+    /// ([`flow_checkpoint_path`], written by an earlier run with
+    /// `output.checkpoint_interval`): the state, the step count and the time-step
+    /// controller are restored, so the run goes on bit for bit as if it had not stopped;
+    /// output and diagnostics rows written after the checkpoint's time are dropped and
+    /// written again. The scene may change the end time and the output settings, not the
+    /// grid or the interface scheme (an error names the mismatch).
+    pub fn restart(scene: Scene, origin: &str) -> Result<FlowSimulation, RunError> {
+        FlowSimulation::build(scene, origin, true)
+    }
+
+    fn build(scene: Scene, origin: &str, restart: bool) -> Result<FlowSimulation, RunError> {
         let plan = Plan::new(&scene, origin)?;
         if plan.dem.is_some() {
             return Err(RunError::Unsupported(format!(
@@ -168,6 +191,7 @@ impl FlowSimulation {
             time: 0.0,
             step: 0,
             last_output: f64::NAN,
+            last_checkpoint: None,
             source: e,
         };
         let model = match &numerics.interface {
@@ -210,18 +234,37 @@ impl FlowSimulation {
             model.set_surface_tension(st).map_err(setup)?;
         }
         let output_dir = scene.resolve_path(&scene.output.directory);
+        let mut volume0 = model.liquid_volume();
+        let mut resumed_dt = None;
+        if restart {
+            let path = flow_checkpoint_path(&output_dir);
+            let failed = |source: CheckpointError| RunError::Checkpoint {
+                path: path.clone(),
+                source,
+            };
+            let c = Checkpoint::read(&path).map_err(failed)?;
+            let (state, meta) =
+                read_flow_checkpoint(&c, &grid, model.scheme().name()).map_err(failed)?;
+            model.restore(&state).map_err(setup)?;
+            volume0 = meta.volume0;
+            resumed_dt = Some(meta.previous_dt);
+        }
+        // Output after this time (s) is dropped: a restarted run writes it again.
+        let keep_until = if restart {
+            model.time()
+        } else {
+            f64::NEG_INFINITY
+        };
         std::fs::create_dir_all(&output_dir).map_err(|e| OutputError::Io {
             path: output_dir.clone(),
             source: e,
         })?;
-        let fields_out = VtkSeries::new(
-            &output_dir,
-            "fields",
-            scene.output.compress,
-            f64::NEG_INFINITY,
-        )?;
+        let fields_out = VtkSeries::new(&output_dir, "fields", scene.output.compress, keep_until)?;
         let fresh_csv = |name: &str, columns: &[(&str, &str)]| -> Result<CsvSeries, RunError> {
             let path = output_dir.join(name);
+            if restart {
+                return Ok(CsvSeries::reopen(&path, columns, keep_until)?);
+            }
             if path.exists() {
                 std::fs::remove_file(&path).map_err(|e| OutputError::Io {
                     path: path.clone(),
@@ -251,7 +294,8 @@ impl FlowSimulation {
             let cols: Vec<(&str, &str)> = names.iter().map(|(n, u)| (n.as_str(), *u)).collect();
             Some((fresh_csv("probes.csv", &cols)?, cells))
         };
-        let volume0 = model.liquid_volume();
+        let restored = restart.then(|| model.time());
+        let scene_checkpoint = scene.output.checkpoint_interval;
         Ok(FlowSimulation {
             control: TimeStepControl::new(numerics.max_dt, 1.2),
             last_dt: numerics.initial_dt,
@@ -264,8 +308,11 @@ impl FlowSimulation {
             diagnostics,
             probes,
             volume0,
-            last_output: f64::NAN,
+            last_output: restored.unwrap_or(f64::NAN),
             notices,
+            checkpoint_every: scene_checkpoint,
+            last_checkpoint: restored,
+            resumed_dt,
         })
     }
 
@@ -295,12 +342,28 @@ impl FlowSimulation {
         let start = Instant::now();
         let end = self.scene.end_time;
         let interval = self.scene.output.interval;
-        self.write_output(None)?;
         let mut last = None;
-        let mut k = 1u64;
-        // The first step is the scene's initial step; later ones follow the limits.
-        self.control = TimeStepControl::new(self.scene.numerics.max_dt.min(self.last_dt), 1.2);
-        let mut first = true;
+        let mut first;
+        let mut k;
+        if let Some(previous) = self.resumed_dt.take() {
+            // Continuing a checkpoint, written at an output time: its output exists.
+            self.control =
+                TimeStepControl::new(self.scene.numerics.max_dt, 1.2).with_previous(previous);
+            first = false;
+            k = (self.model.time() / interval * (1.0 + 1e-12)).floor() as u64 + 1;
+            if self.model.time() >= end * (1.0 - 1e-12) {
+                return Ok(());
+            }
+        } else {
+            self.write_output(None)?;
+            // The first step is the scene's initial step; later ones follow the limits.
+            self.control = TimeStepControl::new(self.scene.numerics.max_dt.min(self.last_dt), 1.2);
+            first = true;
+            k = 1;
+        }
+        let mut next_checkpoint = self
+            .checkpoint_every
+            .map(|every| (self.model.time() / every * (1.0 + 1e-12)).floor() * every + every);
         loop {
             let target = (k as f64 * interval).min(end);
             while self.model.time() < target * (1.0 - 1e-12) {
@@ -318,6 +381,13 @@ impl FlowSimulation {
                 last = Some(info);
             }
             let max_speed = self.write_output(last)?;
+            if let (Some(every), Some(next)) = (self.checkpoint_every, next_checkpoint) {
+                if self.model.time() >= next * (1.0 - 1e-12) || target >= end {
+                    self.write_checkpoint()?;
+                    next_checkpoint =
+                        Some((self.model.time() / every * (1.0 + 1e-12)).floor() * every + every);
+                }
+            }
             progress(&FlowProgress {
                 time: self.model.time(),
                 end_time: end,
@@ -332,6 +402,42 @@ impl FlowSimulation {
             }
             k += 1;
         }
+    }
+
+    /// Writes the checkpoint (atomically: the previous one stays until the new one is
+    /// complete).
+    fn write_checkpoint(&mut self) -> Result<(), RunError> {
+        let path = flow_checkpoint_path(&self.output_dir);
+        let meta = RunMeta {
+            scheme: self.model.scheme().name(),
+            previous_dt: self.control.previous(),
+            volume0: self.volume0,
+        };
+        let failed = |source: CheckpointError| RunError::Checkpoint {
+            path: path.clone(),
+            source,
+        };
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| {
+                failed(
+                    OutputError::Io {
+                        path: dir.to_path_buf(),
+                        source: e,
+                    }
+                    .into(),
+                )
+            })?;
+        }
+        flow_checkpoint(&self.model.state(), meta)
+            .write(&path)
+            .map_err(failed)?;
+        self.last_checkpoint = Some(self.model.time());
+        Ok(())
+    }
+
+    /// Time of the last checkpoint written or restarted from (s).
+    pub fn last_checkpoint(&self) -> Option<f64> {
+        self.last_checkpoint
     }
 
     /// The error of a failed step, with the residual history written beside the output.
@@ -355,6 +461,7 @@ impl FlowSimulation {
             time: self.model.time(),
             step: self.model.flow().steps(),
             last_output: self.last_output,
+            last_checkpoint: self.last_checkpoint,
             source,
         }
     }

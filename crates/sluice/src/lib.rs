@@ -19,10 +19,12 @@
 //! ```
 
 mod build;
+mod checkpoint;
 mod flow_run;
 mod plan;
 mod simulation;
 
+pub use checkpoint::flow_checkpoint_path;
 pub use flow_run::{
     FLOW_DIAGNOSTICS, FlowProgress, FlowSimulation, REGION_SAMPLES, initial_liquid_fraction,
 };

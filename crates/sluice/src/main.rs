@@ -6,6 +6,8 @@ const USAGE: &str = "sluice — gas–liquid–solid flow simulation
 
 usage:
   sluice run SCENE.ron                   run a scene (DEM-only, or gas–liquid without particles)
+  sluice run SCENE.ron --restart         continue a gas–liquid run from the checkpoint in its
+                                         output directory (output.checkpoint_interval)
   sluice check SCENE.ron [SCENE.ron …]   validate scenes and print what each would model
   sluice help                            this text";
 
@@ -29,15 +31,18 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         }
-        Some("run") if args.len() == 2 => match in_pool(|| run(&args[1])) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::FAILURE
+        Some("run") if args.len() == 2 || (args.len() == 3 && args[2] == "--restart") => {
+            let restart = args.len() == 3;
+            match in_pool(|| run(&args[1], restart)) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::FAILURE
+                }
             }
-        },
+        }
         Some("run") => {
-            eprintln!("sluice run needs exactly one scene file\n\n{USAGE}");
+            eprintln!("sluice run needs one scene file and optionally --restart\n\n{USAGE}");
             ExitCode::from(2)
         }
         Some("check") => {
@@ -70,10 +75,15 @@ fn in_pool<T: Send>(f: impl FnOnce() -> T + Send) -> T {
     }
 }
 
-fn run(path: &str) -> Result<(), sluice::RunError> {
+fn run(path: &str, restart: bool) -> Result<(), sluice::RunError> {
     let scene = sluice::io::load_scene(path)?;
     if scene.has_fluid() {
-        return run_flow(scene, path);
+        return run_flow(scene, path, restart);
+    }
+    if restart {
+        return Err(sluice::RunError::Unsupported(format!(
+            "{path}: --restart continues gas–liquid runs; checkpoints of DEM-only runs are not available in this release"
+        )));
     }
     let mut sim = sluice::Simulation::new(scene, path)?;
     println!("{}", sim.plan());
@@ -106,9 +116,19 @@ fn run(path: &str) -> Result<(), sluice::RunError> {
 }
 
 /// Runs a gas–liquid scene without particles.
-fn run_flow(scene: sluice::io::Scene, path: &str) -> Result<(), sluice::RunError> {
-    let mut sim = sluice::FlowSimulation::new(scene, path)?;
+fn run_flow(scene: sluice::io::Scene, path: &str, restart: bool) -> Result<(), sluice::RunError> {
+    let mut sim = if restart {
+        sluice::FlowSimulation::restart(scene, path)?
+    } else {
+        sluice::FlowSimulation::new(scene, path)?
+    };
     println!("{}", sim.plan());
+    if let Some(t) = sim.last_checkpoint() {
+        println!(
+            "  restart   from the checkpoint at t = {t} s, step {}",
+            sim.model().flow().steps()
+        );
+    }
     for n in sim.notices() {
         println!("  note      {n}");
     }

@@ -42,7 +42,8 @@ pub enum RunError {
     /// The flow solver refused the set-up or a step failed (the message names the
     /// field and cell, or the pressure residual).
     #[error(
-        "flow stopped at t = {time:.6} s after {step} steps: {source}; the last good output is at t = {last_output:.6} s"
+        "flow stopped at t = {time:.6} s after {step} steps: {source}; the last good output is at t = {last_output:.6} s{}",
+        checkpoint_note(*.last_checkpoint)
     )]
     Flow {
         /// Time (s).
@@ -51,8 +52,18 @@ pub enum RunError {
         step: u64,
         /// Time of the last output written (s; NaN before the first).
         last_output: f64,
+        /// Time of the last checkpoint (s), if the run writes them.
+        last_checkpoint: Option<f64>,
         /// What the solver said.
         source: sluice_vof::FlowError,
+    },
+    /// A checkpoint could not be written, read or used.
+    #[error("checkpoint {}: {source}", path.display())]
+    Checkpoint {
+        /// The checkpoint file.
+        path: PathBuf,
+        /// What went wrong.
+        source: sluice_io::checkpoint::CheckpointError,
     },
     /// A particle left the domain through an open side.
     #[error(
@@ -74,6 +85,16 @@ pub enum RunError {
         /// Time of the last output written (s).
         last_output: f64,
     },
+}
+
+/// `"; the last checkpoint is at t = … s (sluice run --restart continues from it)"`, or
+/// nothing without checkpoints.
+fn checkpoint_note(t: Option<f64>) -> String {
+    t.map_or_else(String::new, |t| {
+        format!(
+            "; the last checkpoint is at t = {t:.6} s (`sluice run --restart` continues from it)"
+        )
+    })
 }
 
 impl RunError {
@@ -141,6 +162,11 @@ impl Simulation {
         if plan.dem.is_none() {
             return Err(RunError::Unsupported(format!(
                 "{origin} has neither a fluid nor particles: nothing to simulate"
+            )));
+        }
+        if scene.output.checkpoint_interval.is_some() {
+            return Err(RunError::Unsupported(format!(
+                "{origin}: output.checkpoint_interval: checkpoints of DEM-only runs are not available in this release (gas–liquid runs write them); remove the key"
             )));
         }
         let dem = crate::build::dem_world(&scene)?;

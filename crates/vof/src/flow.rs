@@ -318,6 +318,33 @@ impl FlowModel {
         self.fill_velocity_ghosts(self.time)
     }
 
+    /// Restores the time, the step count, the face velocity and the pressure of a state
+    /// saved from a model of the same grid and boundaries (a checkpoint): ghosts are
+    /// refilled for `time` and the pressure coefficients are marked for refresh, so the
+    /// next step is the one the saved run took. Errors on another grid or a negative or
+    /// non-finite time.
+    pub fn restore(
+        &mut self,
+        time: f64,
+        steps: u64,
+        velocity: &FaceVelocity,
+        pressure: &CellField,
+    ) -> Result<(), FlowError> {
+        if !(time.is_finite() && time >= 0.0) {
+            return Err(FlowError::InvalidInput(format!(
+                "restored time {time} s; expected a finite time ≥ 0"
+            )));
+        }
+        pressure.check_same_grid(&self.grid)?;
+        self.time = time;
+        self.steps = steps;
+        self.set_velocity(velocity)?;
+        self.pressure.copy_from(pressure)?;
+        fill_ghosts(&mut self.pressure, &self.boundaries, time, pressure_bc)?;
+        self.coefficients_dirty = true;
+        Ok(())
+    }
+
     /// Sets the cell density and viscosity (the mixture of the VOF step), which marks
     /// the pressure coefficients for refresh. Errors on a non-positive density.
     pub fn set_properties(

@@ -97,4 +97,4 @@ pub use surface_tension::{
     CurvatureMethod, NEUTRAL_ANGLE, SurfaceForce, SurfaceTension, capillary_dt,
 };
 pub use timestep::{DtLimit, DtLimits, TimeStepControl};
-pub use two_phase::{TwoPhaseLimits, TwoPhaseModel, TwoPhaseStepInfo};
+pub use two_phase::{FlowState, TwoPhaseLimits, TwoPhaseModel, TwoPhaseStepInfo};

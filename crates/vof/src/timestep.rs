@@ -97,4 +97,11 @@ impl TimeStepControl {
     pub fn previous(&self) -> Option<f64> {
         self.previous
     }
+
+    /// The controller with `previous` as the step last returned: a run restarted from a
+    /// checkpoint keeps the growth bound of the run that wrote it.
+    pub fn with_previous(mut self, previous: Option<f64>) -> TimeStepControl {
+        self.previous = previous;
+        self
+    }
 }

@@ -29,7 +29,7 @@
 
 use sluice_mesh::{
     Axis, Bc, Boundaries, CellField, FaceLocation, Field, Grid, PatchKind, Side, StaggeredVector,
-    cell_to_face, fill_ghosts,
+    cell_to_face, fill_ghosts, liquid_fraction_bc,
 };
 
 use crate::interface::{InterfaceScheme, TransportInfo, TransportInput, liquid_volume};
@@ -81,6 +81,24 @@ impl TwoPhaseLimits {
             .min(self.interface.dt)
             .min(self.capillary.dt)
     }
+}
+
+/// The state a two-phase run carries from one step to the next — all a checkpoint
+/// needs to continue the run bit for bit on the same grid, boundaries and parameters
+/// ([`TwoPhaseModel::state`], [`TwoPhaseModel::restore`]). Everything else (ρ, μ,
+/// masses, curvature, the pressure coefficients) is recomputed from it.
+#[derive(Clone, Debug)]
+pub struct FlowState {
+    /// Time reached (s).
+    pub time: f64,
+    /// Steps taken (the geometric scheme's sweep order rotates with it).
+    pub steps: u64,
+    /// Liquid fraction γ of the cells.
+    pub liquid_fraction: CellField,
+    /// Face-normal velocity (m/s).
+    pub velocity: sluice_mesh::FaceVelocity,
+    /// Pressure (Pa), the warm start of the next solve.
+    pub pressure: CellField,
 }
 
 /// Gas–liquid flow: a [`FlowModel`] whose properties follow γ.
@@ -169,17 +187,7 @@ impl TwoPhaseModel {
             }
         }
         gamma.check_same_grid(grid)?;
-        let mut bad = None;
-        gamma.for_each_interior(|ijk, g| {
-            if bad.is_none() && !(0.0..=1.0).contains(&g) {
-                bad = Some((ijk, g));
-            }
-        });
-        if let Some((ijk, g)) = bad {
-            return Err(FlowError::InvalidInput(format!(
-                "initial liquid fraction {g} at cell {ijk:?}; expected 0 ≤ γ ≤ 1"
-            )));
-        }
+        check_fraction(gamma, 0.0, "initial liquid fraction")?;
         let flow = FlowModel::new(grid, boundaries, mixture.liquid, params)?;
         let mut m = TwoPhaseModel {
             flow,
@@ -201,6 +209,43 @@ impl TwoPhaseModel {
         };
         m.update_properties()?;
         Ok(m)
+    }
+
+    /// The state to save in a checkpoint (copies of γ, u and p with the time and step).
+    /// Runs without particles only: a coupled run also carries the void fraction.
+    pub fn state(&self) -> FlowState {
+        FlowState {
+            time: self.flow.time(),
+            steps: self.flow.steps(),
+            liquid_fraction: self.gamma.clone(),
+            velocity: self.flow.velocity().clone(),
+            pressure: self.flow.pressure().clone(),
+        }
+    }
+
+    /// Continues from `state`, saved by [`TwoPhaseModel::state`] from a model built with
+    /// the same grid, boundaries, mixture, parameters, scheme and surface tension: the
+    /// steps that follow are those the saved run would have taken, bit for bit. Errors on
+    /// another grid and on a γ outside [0, 1] by more than round-off (naming the cell); the model is unchanged
+    /// on an error.
+    pub fn restore(&mut self, state: &FlowState) -> Result<(), FlowError> {
+        state.liquid_fraction.check_same_grid(self.flow.grid())?;
+        check_fraction(
+            &state.liquid_fraction,
+            RESTORE_TOLERANCE,
+            "restored liquid fraction",
+        )?;
+        let mut gamma = state.liquid_fraction.clone();
+        fill_ghosts(
+            &mut gamma,
+            self.flow.boundaries(),
+            state.time,
+            liquid_fraction_bc,
+        )?;
+        self.flow
+            .restore(state.time, state.steps, &state.velocity, &state.pressure)?;
+        self.gamma = gamma;
+        self.update_properties()
     }
 
     /// ρ, μ of the cells from γ, handed to the flow.
@@ -426,6 +471,28 @@ impl TwoPhaseModel {
             .flow
             .step_with_transport(dt, &forcing, Some(transport))?;
         Ok(TwoPhaseStepInfo { flow, interface })
+    }
+}
+
+/// How far a restored γ may lie outside [0, 1]: the schemes keep γ bounded to round-off
+/// (1e-12), so a saved state may hold 1 + 1e-13; anything further is not a state of a
+/// run.
+const RESTORE_TOLERANCE: f64 = 1e-9;
+
+/// Errors on the first cell of `gamma` outside [−tol, 1 + tol] (or not a number), with
+/// `what`.
+fn check_fraction(gamma: &CellField, tol: f64, what: &str) -> Result<(), FlowError> {
+    let mut bad = None;
+    gamma.for_each_interior(|ijk, g| {
+        if bad.is_none() && !(-tol..=1.0 + tol).contains(&g) {
+            bad = Some((ijk, g));
+        }
+    });
+    match bad {
+        Some((ijk, g)) => Err(FlowError::InvalidInput(format!(
+            "{what} {g} at cell {ijk:?}; expected 0 ≤ γ ≤ 1"
+        ))),
+        None => Ok(()),
     }
 }
 

@@ -77,6 +77,53 @@ impl CsvSeries {
         })
     }
 
+    /// Re-opens the series at `path` after a restart from time `until` (s): rows whose
+    /// first column (the time) is later than `until` — written by the run after its
+    /// checkpoint — are dropped (the file is rewritten atomically), earlier rows are
+    /// kept and new rows are appended. The header must match, as for
+    /// [`CsvSeries::open`]; an absent file is created.
+    pub fn reopen(
+        path: impl AsRef<Path>,
+        columns: &[(&str, &str)],
+        until: f64,
+    ) -> Result<CsvSeries, OutputError> {
+        let path = path.as_ref();
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
+            Err(source) => {
+                return Err(OutputError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                });
+            }
+        };
+        let header = header_line(columns);
+        let mut lines = text.split_inclusive('\n');
+        if let Some(first) = lines.next() {
+            if first.trim_end() != header {
+                return Err(OutputError::Csv {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "existing header '{}'; expected '{header}' (use a new file for other columns)",
+                        first.trim_end()
+                    ),
+                });
+            }
+            let mut kept = format!("{header}\n");
+            for line in lines.filter(|l| l.ends_with('\n')) {
+                let t = line.split(',').next().unwrap_or("").trim().parse::<f64>();
+                if matches!(t, Ok(t) if t <= until) {
+                    kept.push_str(line);
+                }
+            }
+            super::write_atomic(path, |w| {
+                w.write_all(kept.as_bytes()).map_err(OutputError::io(path))
+            })?;
+        }
+        CsvSeries::open(path, columns)
+    }
+
     /// The file.
     pub fn path(&self) -> &Path {
         &self.path

@@ -44,7 +44,8 @@ pub struct TransportInput<'a> {
     pub boundaries: &'a Boundaries,
     /// Time at the start of the step (s).
     pub time: f64,
-    /// Step number, for error reports.
+    /// Step number (from 0): for error reports, and the sweep order of a split scheme,
+    /// which rotates with it.
     pub step: u64,
 }
 

@@ -82,7 +82,6 @@ pub struct GeometricScheme {
     eps_a: CellField,
     eps_b: CellField,
     div: CellField,
-    steps: u64,
 }
 
 impl GeometricScheme {
@@ -112,7 +111,6 @@ impl GeometricScheme {
             eps_a: zeros(),
             eps_b: zeros(),
             div: zeros(),
-            steps: 0,
         })
     }
 
@@ -121,14 +119,15 @@ impl GeometricScheme {
         &self.params
     }
 
-    /// The sweep order of step `s`: the active axes rotated by `s`.
-    fn order(&self) -> Vec<Axis> {
+    /// The sweep order of step `s`: the active axes rotated by `s` (the flow's step
+    /// count, so a run restarted from a checkpoint keeps the rotation).
+    fn order(&self, s: u64) -> Vec<Axis> {
         let mut axes: Vec<Axis> = Axis::ALL
             .into_iter()
             .filter(|a| self.grid.is_active(*a))
             .collect();
         if !axes.is_empty() {
-            let r = (self.steps % axes.len() as u64) as usize;
+            let r = (s % axes.len() as u64) as usize;
             axes.rotate_left(r);
         }
         axes
@@ -200,7 +199,7 @@ impl InterfaceScheme for GeometricScheme {
                 .par_set_interior(|[i, j, k]| e0.get(i, j, k) * g.get(i, j, k));
         }
         self.eps_a.copy_from(&self.eps_start)?;
-        let order = self.order();
+        let order = self.order(input.step);
         let sweeps = order.len();
         for (s, axis) in order.into_iter().enumerate() {
             // ε at the end of this sweep: linear in the sweep count, ε^end at the last.
@@ -238,7 +237,6 @@ impl InterfaceScheme for GeometricScheme {
                 }
             }
         }
-        self.steps += 1;
         let (min, max) = check_finite(gamma, input.step)?;
         fill_ghosts(gamma, input.boundaries, input.time + dt, liquid_fraction_bc)?;
         Ok(TransportInfo {

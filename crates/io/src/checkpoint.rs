@@ -1,0 +1,330 @@
+//! Checkpoints: a run's state as named records (unsigned integers, reals and arrays of
+//! reals) in one binary file, so that a run can restart from it and continue bit for
+//! bit.
+//!
+//! The file is little-endian: the magic line `sluice checkpoint 1\n`, the record count
+//! (u64), then each record as a kind byte (0 integer, 1 real, 2 real array), the name
+//! (u32 length and UTF-8 bytes) and the value (8 bytes, or a u64 count and 8 bytes per
+//! entry), and last an FNV-1a 64-bit checksum of every byte before it. It is written
+//! to a temporary file and renamed ([`crate::output::write_atomic`]), so a run that
+//! fails while writing, or fails later, leaves the last good checkpoint intact; a torn
+//! or foreign file is refused on reading with the reason.
+//!
+//! ```
+//! use sluice_io::checkpoint::Checkpoint;
+//!
+//! let mut c = Checkpoint::new();
+//! c.set_integer("steps", 1200);
+//! c.set_real("time", 0.25);
+//! c.set_array("pressure", vec![1.0, 2.0, 3.0]);
+//! let path = std::env::temp_dir().join(format!("sluice-ckpt-doc-{}", std::process::id()));
+//! c.write(&path).unwrap();
+//! let back = Checkpoint::read(&path).unwrap();
+//! assert_eq!(back.integer("steps").unwrap(), 1200);
+//! assert_eq!(back.array("pressure", 3).unwrap(), &[1.0, 2.0, 3.0]);
+//! assert!(back.real("dt").unwrap_err().to_string().contains("no record 'dt'"));
+//! # std::fs::remove_file(&path).unwrap();
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use sluice_mesh::{Field, Location};
+
+use crate::output::{OutputError, write_atomic};
+
+const MAGIC: &[u8] = b"sluice checkpoint 1\n";
+
+/// One value of a checkpoint.
+#[derive(Clone, Debug, PartialEq)]
+enum Record {
+    Integer(u64),
+    Real(f64),
+    Array(Vec<f64>),
+}
+
+/// Why a checkpoint could not be read or used.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    /// The file could not be read or written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// The file is not a sluice checkpoint, is torn or fails its checksum.
+    #[error("{}: {reason}", path.display())]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A record is absent or of another kind or length than the run expects.
+    #[error("checkpoint: {0}")]
+    Record(String),
+}
+
+/// A run's state as named records; see the [module](self) for the file format.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Checkpoint {
+    records: BTreeMap<String, Record>,
+}
+
+impl Checkpoint {
+    /// An empty checkpoint.
+    pub fn new() -> Checkpoint {
+        Checkpoint::default()
+    }
+
+    /// Sets the integer record `name`.
+    pub fn set_integer(&mut self, name: &str, value: u64) {
+        self.records.insert(name.into(), Record::Integer(value));
+    }
+
+    /// Sets the real record `name`.
+    pub fn set_real(&mut self, name: &str, value: f64) {
+        self.records.insert(name.into(), Record::Real(value));
+    }
+
+    /// Sets the array record `name`.
+    pub fn set_array(&mut self, name: &str, values: Vec<f64>) {
+        self.records.insert(name.into(), Record::Array(values));
+    }
+
+    /// Sets the array record `name` to the interior samples of `field` (in
+    /// [`Field::for_each_interior`] order).
+    pub fn set_field<L: Location>(&mut self, name: &str, field: &Field<L>) {
+        let mut v = Vec::new();
+        field.for_each_interior(|_, x| v.push(x));
+        self.set_array(name, v);
+    }
+
+    fn get(&self, name: &str) -> Result<&Record, CheckpointError> {
+        self.records
+            .get(name)
+            .ok_or_else(|| CheckpointError::Record(format!("no record '{name}'")))
+    }
+
+    /// The integer record `name`.
+    pub fn integer(&self, name: &str) -> Result<u64, CheckpointError> {
+        match self.get(name)? {
+            Record::Integer(v) => Ok(*v),
+            _ => Err(CheckpointError::Record(format!(
+                "'{name}' is not an integer record"
+            ))),
+        }
+    }
+
+    /// The real record `name`.
+    pub fn real(&self, name: &str) -> Result<f64, CheckpointError> {
+        match self.get(name)? {
+            Record::Real(v) => Ok(*v),
+            _ => Err(CheckpointError::Record(format!(
+                "'{name}' is not a real record"
+            ))),
+        }
+    }
+
+    /// The array record `name`, which must hold `len` entries.
+    pub fn array(&self, name: &str, len: usize) -> Result<&[f64], CheckpointError> {
+        match self.get(name)? {
+            Record::Array(v) if v.len() == len => Ok(v),
+            Record::Array(v) => Err(CheckpointError::Record(format!(
+                "'{name}' has {} entries; expected {len} (was the checkpoint written for another grid?)",
+                v.len()
+            ))),
+            _ => Err(CheckpointError::Record(format!(
+                "'{name}' is not an array record"
+            ))),
+        }
+    }
+
+    /// Sets the interior samples of `field` from the array record `name` (in
+    /// [`Field::for_each_interior`] order); ghosts are left for the caller to fill.
+    pub fn field_into<L: Location>(
+        &self,
+        name: &str,
+        field: &mut Field<L>,
+    ) -> Result<(), CheckpointError> {
+        let mut ijk = Vec::new();
+        field.for_each_interior(|i, _| ijk.push(i));
+        let values = self.array(name, ijk.len())?;
+        for (i, v) in ijk.iter().zip(values) {
+            field.set(i[0], i[1], i[2], *v);
+        }
+        Ok(())
+    }
+
+    fn encode(&self) -> Vec<u8> {
+        let mut b = MAGIC.to_vec();
+        b.extend((self.records.len() as u64).to_le_bytes());
+        for (name, r) in &self.records {
+            let kind: u8 = match r {
+                Record::Integer(_) => 0,
+                Record::Real(_) => 1,
+                Record::Array(_) => 2,
+            };
+            b.push(kind);
+            b.extend((name.len() as u32).to_le_bytes());
+            b.extend(name.as_bytes());
+            match r {
+                Record::Integer(v) => b.extend(v.to_le_bytes()),
+                Record::Real(v) => b.extend(v.to_le_bytes()),
+                Record::Array(v) => {
+                    b.extend((v.len() as u64).to_le_bytes());
+                    for x in v {
+                        b.extend(x.to_le_bytes());
+                    }
+                }
+            }
+        }
+        let sum = fnv1a(&b);
+        b.extend(sum.to_le_bytes());
+        b
+    }
+
+    /// Writes the checkpoint to `path`, atomically (a temporary file renamed over it).
+    pub fn write(&self, path: impl AsRef<Path>) -> Result<(), CheckpointError> {
+        let path = path.as_ref();
+        let bytes = self.encode();
+        write_atomic(path, |w| {
+            w.write_all(&bytes).map_err(|source| OutputError::Io {
+                path: path.to_path_buf(),
+                source,
+            })
+        })?;
+        Ok(())
+    }
+
+    /// Reads the checkpoint at `path`.
+    pub fn read(path: impl AsRef<Path>) -> Result<Checkpoint, CheckpointError> {
+        let path = path.as_ref();
+        let bytes = std::fs::read(path).map_err(|source| OutputError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        decode(&bytes).map_err(|reason| CheckpointError::Corrupt {
+            path: path.to_path_buf(),
+            reason,
+        })
+    }
+}
+
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
+    if !bytes.starts_with(MAGIC) {
+        return Err("not a sluice checkpoint (its first line is not 'sluice checkpoint 1')".into());
+    }
+    if bytes.len() < MAGIC.len() + 16 {
+        return Err(format!("{} bytes: too short (torn file?)", bytes.len()));
+    }
+    let (body, sum) = bytes.split_at(bytes.len() - 8);
+    let stored = u64::from_le_bytes(sum.try_into().map_err(|_| "short checksum")?);
+    if fnv1a(body) != stored {
+        return Err("checksum mismatch (torn or altered file)".into());
+    }
+    let mut at = MAGIC.len();
+    let mut take = |n: usize| -> Result<&[u8], String> {
+        let s = body
+            .get(at..at + n)
+            .ok_or_else(|| format!("ends inside a record at byte {at}"))?;
+        at += n;
+        Ok(s)
+    };
+    let u64_of = |s: &[u8]| u64::from_le_bytes(s.try_into().expect("8 bytes"));
+    let count = u64_of(take(8)?);
+    let mut c = Checkpoint::new();
+    for _ in 0..count {
+        let kind = take(1)?[0];
+        let len = u32::from_le_bytes(take(4)?.try_into().expect("4 bytes")) as usize;
+        let name = std::str::from_utf8(take(len)?)
+            .map_err(|_| "a record name is not UTF-8".to_string())?
+            .to_string();
+        let record = match kind {
+            0 => Record::Integer(u64_of(take(8)?)),
+            1 => Record::Real(f64::from_bits(u64_of(take(8)?))),
+            2 => {
+                let n = u64_of(take(8)?) as usize;
+                let raw = take(n.checked_mul(8).ok_or("array too long")?)?;
+                Record::Array(
+                    raw.chunks_exact(8)
+                        .map(|x| f64::from_bits(u64_of(x)))
+                        .collect(),
+                )
+            }
+            k => return Err(format!("record '{name}' has unknown kind {k}")),
+        };
+        c.records.insert(name, record);
+    }
+    if at != body.len() {
+        return Err(format!("{} bytes after the last record", body.len() - at));
+    }
+    Ok(c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> Checkpoint {
+        let mut c = Checkpoint::new();
+        c.set_integer("steps", u64::MAX - 3);
+        c.set_real("time", -0.0);
+        c.set_real("nan", f64::NAN);
+        c.set_array("a", vec![1.5, f64::MIN_POSITIVE, -2.0e300]);
+        c.set_array("empty", Vec::new());
+        c
+    }
+
+    #[test]
+    fn round_trip_is_bitwise() {
+        let c = sample();
+        let back = decode(&c.encode()).unwrap();
+        assert_eq!(back.integer("steps").unwrap(), u64::MAX - 3);
+        assert_eq!(back.real("time").unwrap().to_bits(), (-0.0f64).to_bits());
+        assert!(back.real("nan").unwrap().is_nan());
+        assert_eq!(
+            back.array("a", 3).unwrap(),
+            &[1.5, f64::MIN_POSITIVE, -2.0e300]
+        );
+        assert_eq!(back.array("empty", 0).unwrap(), &[] as &[f64]);
+    }
+
+    #[test]
+    fn torn_altered_and_foreign_files_are_refused() {
+        let bytes = sample().encode();
+        for cut in [0, 10, MAGIC.len() + 3, bytes.len() - 1] {
+            assert!(decode(&bytes[..cut]).is_err(), "cut at {cut}");
+        }
+        let mut flipped = bytes.clone();
+        flipped[MAGIC.len() + 20] ^= 1;
+        assert!(decode(&flipped).unwrap_err().contains("checksum"));
+        assert!(
+            decode(b"(domain: ...)")
+                .unwrap_err()
+                .contains("not a sluice checkpoint")
+        );
+    }
+
+    #[test]
+    fn missing_or_mismatched_records_name_the_record() {
+        let c = sample();
+        assert!(
+            c.integer("time")
+                .unwrap_err()
+                .to_string()
+                .contains("'time' is not an integer")
+        );
+        let e = c.array("a", 4).unwrap_err().to_string();
+        assert!(e.contains("'a' has 3 entries; expected 4"), "{e}");
+        assert!(
+            c.real("dt")
+                .unwrap_err()
+                .to_string()
+                .contains("no record 'dt'")
+        );
+    }
+}
