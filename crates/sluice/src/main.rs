@@ -2,6 +2,15 @@
 
 use std::process::ExitCode;
 
+/// `println!` that ignores a closed standard output (`sluice run … | head`): the run
+/// goes on and its files are written; only the progress lines are lost.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 const USAGE: &str = "sluice — gas–liquid–solid flow simulation
 
 usage:
@@ -18,7 +27,7 @@ fn main() -> ExitCode {
             let mut ok = true;
             for path in &args[1..] {
                 match sluice::check(path) {
-                    Ok(plan) => println!("{plan}"),
+                    Ok(plan) => say!("{plan}"),
                     Err(e) => {
                         eprintln!("{e}");
                         ok = false;
@@ -50,7 +59,7 @@ fn main() -> ExitCode {
             ExitCode::from(2)
         }
         Some("help") | Some("--help") | Some("-h") => {
-            println!("{USAGE}");
+            say!("{USAGE}");
             ExitCode::SUCCESS
         }
         None => {
@@ -86,27 +95,27 @@ fn run(path: &str, restart: bool) -> Result<(), sluice::RunError> {
         )));
     }
     let mut sim = sluice::Simulation::new(scene, path)?;
-    println!("{}", sim.plan());
+    say!("{}", sim.plan());
     let dem = sim.dem();
-    println!(
+    say!(
         "  DEM step  {:.3e} s (stable step {:.3e} s: 0.2 × Rayleigh {:.3e} s, contact time / 25 {:.3e} s)",
         dem.time_step(),
         dem.step_limits().stable,
         dem.step_limits().rayleigh,
         dem.step_limits().contact
     );
-    println!("  output    {}", sim.output_dir().display());
+    say!("  output    {}", sim.output_dir().display());
     let n = dem.particles().len() as f64;
     let start = std::time::Instant::now();
     sim.run(|p| {
-        println!(
+        say!(
             "t = {:8.4} / {} s  steps {:9}  KE/particle {:.3e} J  max speed {:.3e} m/s  wall {:7.1} s",
             p.time, p.end_time, p.steps, p.kinetic_energy_per_particle, p.max_speed, p.wall_s
         );
     })?;
     let wall = start.elapsed().as_secs_f64();
     let steps = sim.dem().steps() as f64;
-    println!(
+    say!(
         "done: {} DEM steps in {wall:.1} s, {:.3e} particle-steps/s; ParaView: {}",
         steps,
         steps * n / wall,
@@ -122,28 +131,36 @@ fn run_flow(scene: sluice::io::Scene, path: &str, restart: bool) -> Result<(), s
     } else {
         sluice::FlowSimulation::new(scene, path)?
     };
-    println!("{}", sim.plan());
+    say!("{}", sim.plan());
     if let Some(t) = sim.last_checkpoint() {
-        println!(
+        say!(
             "  restart   from the checkpoint at t = {t} s, step {}",
             sim.model().flow().steps()
         );
     }
     for n in sim.notices() {
-        println!("  note      {n}");
+        say!("  note      {n}");
     }
-    println!("  output    {}", sim.output_dir().display());
+    say!("  output    {}", sim.output_dir().display());
     let cells = sim.model().flow().grid().cell_count() as f64;
+    let steps0 = sim.model().flow().steps();
     let start = std::time::Instant::now();
     sim.run(|p| {
-        println!(
+        say!(
             "t = {:8.4} / {} s  steps {:7}  dt {:.2e} s  max speed {:.3e} m/s  liquid volume change {:+.1e}  wall {:7.1} s",
             p.time, p.end_time, p.steps, p.dt, p.max_speed, p.volume_drift, p.wall_s
         );
     })?;
     let wall = start.elapsed().as_secs_f64();
-    let steps = sim.model().flow().steps() as f64;
-    println!(
+    let steps = (sim.model().flow().steps() - steps0) as f64;
+    if steps == 0.0 {
+        say!(
+            "done: nothing to run, the run is at its end time {} s (raise end_time to go on)",
+            sim.model().time()
+        );
+        return Ok(());
+    }
+    say!(
         "done: {steps} steps in {wall:.1} s, {:.3e} cell-steps/s; ParaView: {}",
         steps * cells / wall,
         sim.output_dir().join("fields.pvd").display()
