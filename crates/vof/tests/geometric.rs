@@ -310,11 +310,12 @@ fn scheme(g: &Grid, normal: NormalMethod) -> GeometricScheme {
     .unwrap()
 }
 
-const METHODS_2D: [NormalMethod; 4] = [
+const METHODS_2D: [NormalMethod; 5] = [
     NormalMethod::Youngs,
     NormalMethod::CentredColumns,
     NormalMethod::Mixed,
     NormalMethod::Elvira,
+    NormalMethod::Lvira,
 ];
 
 /// Translation in a periodic box along (1, 0, 0.5) for one period in x: bounded and
@@ -373,7 +374,7 @@ fn rotated_disc_is_bounded_and_conserved() {
 
 /// A band between two parallel lines of slope 2 in a periodic box (z − 2x ∈ (c₁, c₂)
 /// mod 1) translated along (1, 0, 0.5): methods that reconstruct a line exactly
-/// (centred columns, ELVIRA) and exact split fluxes carry it without error, to
+/// (centred columns, ELVIRA, LVIRA) and exact split fluxes carry it without error, to
 /// round-off over 100 steps.
 #[test]
 fn straight_interface_translates_exactly() {
@@ -399,7 +400,11 @@ fn straight_interface_translates_exactly() {
     let t = dt * steps as f64;
     // z − 2x moves by (0.5 − 2)t.
     let exact = band(0.1 - 1.5 * t, 0.5 - 1.5 * t);
-    for method in [NormalMethod::CentredColumns, NormalMethod::Elvira] {
+    for method in [
+        NormalMethod::CentredColumns,
+        NormalMethod::Elvira,
+        NormalMethod::Lvira,
+    ] {
         let mut gamma = band(0.1, 0.5);
         let mut s = scheme(&g, method);
         let r = run(&mut s, &mut gamma, &b, &flux, dt, steps);
@@ -409,6 +414,93 @@ fn straight_interface_translates_exactly() {
         println!("{method:?}: straight band, largest error {worst:e}");
         assert!(worst < 1e-12, "{method:?}: largest error {worst:e}");
     }
+}
+
+/// LVIRA against ELVIRA on a circle of radius 5.3 cells (area fractions by 200²
+/// midpoints per cell): LVIRA minimises Pilliod & Puckett's (2004) 3 × 3 volume error
+/// `Σ_o (V(m, α − m·o) − γ_o)²` (α from the centre cell's γ) over the normal's angle,
+/// ELVIRA over six candidates, so LVIRA's error is never larger, and on a curved
+/// interface it is smaller in most cells — a search that did not move would fail here.
+#[test]
+fn lvira_lowers_the_block_error_of_elvira_around_a_circle() {
+    use sluice_vof::interface::geometric::normal::{Block, elvira, lvira};
+    let (r, c) = (5.3, [0.37, 0.21]);
+    let m = 200;
+    let span = 8isize;
+    let side = (2 * span + 1) as usize;
+    let mut table = vec![0.0; side * side];
+    for i in -span..=span {
+        for k in -span..=span {
+            let mut inside = 0usize;
+            for a in 0..m {
+                for b in 0..m {
+                    let x = i as f64 + (a as f64 + 0.5) / m as f64 - c[0];
+                    let z = k as f64 + (b as f64 + 0.5) / m as f64 - c[1];
+                    inside += usize::from(x * x + z * z < r * r);
+                }
+            }
+            table[(i + span) as usize * side + (k + span) as usize] =
+                inside as f64 / (m * m) as f64;
+        }
+    }
+    let frac = |i: isize, k: isize| table[(i + span) as usize * side + (k + span) as usize];
+    let block_error = |n: [f64; 3], i: isize, k: isize| {
+        let alpha = plane_alpha(n, frac(i, k)).unwrap();
+        let mut e = 0.0;
+        for a in -1..=1isize {
+            for d in -1..=1isize {
+                let shift = n[0] * a as f64 + n[2] * d as f64;
+                e += (plane_volume(n, alpha - shift) - frac(i + a, k + d)).powi(2);
+            }
+        }
+        e
+    };
+    let (mut cells, mut lower, mut sum_e, mut sum_l) = (0, 0, 0.0, 0.0);
+    for i in 1 - span..span {
+        for k in 1 - span..span {
+            if !(0.05..=0.95).contains(&frac(i, k)) {
+                continue;
+            }
+            // v[a][b][d]: offsets along x, y (flat: copied), z.
+            let v = std::array::from_fn(|a| {
+                std::array::from_fn(|_| {
+                    std::array::from_fn(|d| frac(i + a as isize - 1, k + d as isize - 1))
+                })
+            });
+            let block = Block {
+                v,
+                active: [true, false, true],
+            };
+            let (ee, el) = (
+                block_error(elvira(&block), i, k),
+                block_error(lvira(&block), i, k),
+            );
+            assert!(
+                el <= ee * (1.0 + 1e-12),
+                "cell ({i}, {k}): LVIRA {el:e} > ELVIRA {ee:e}"
+            );
+            cells += 1;
+            lower += usize::from(el < 0.99 * ee);
+            sum_e += ee;
+            sum_l += el;
+        }
+    }
+    println!(
+        "{cells} cells, LVIRA lower in {lower}; mean block error ELVIRA {:e}, LVIRA {:e}",
+        sum_e / cells as f64,
+        sum_l / cells as f64
+    );
+    assert!(cells > 30, "{cells} interface cells");
+    // Measured: 19 of 31 cells lower by more than 1 %, the mean 2.8 % lower — ELVIRA's
+    // candidates are already close to the optimum, LVIRA refines them.
+    assert!(
+        lower * 2 >= cells,
+        "LVIRA lower by 1 % in only {lower} of {cells} cells"
+    );
+    assert!(
+        sum_l < 0.98 * sum_e,
+        "mean {sum_l} against ELVIRA's {sum_e}"
+    );
 }
 
 /// 3-D: a sphere translated obliquely in a periodic 16³ box, and the mixed and Youngs

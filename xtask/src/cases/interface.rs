@@ -151,8 +151,42 @@ pub(crate) struct RunResult {
     pub seconds: f64,
 }
 
+/// How a run steps through time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Stepping {
+    /// Steps of equal length, at most the Courant-limited step of the base flux.
+    Uniform,
+    /// OpenFOAM's `adjustTimeStep` with `maxAlphaCo`, as TwoPhaseFlow's reference runs:
+    /// each step as long as the Courant limit allows for the largest |scale| over the
+    /// step, at most 1.2 × the previous one and at most `max_dt` (s), the last one
+    /// cut to end at `t_end`. With a time-varying flux it takes fewer steps.
+    Adaptive { max_dt: f64 },
+}
+
+/// The next adaptive step from `t` (s): `dt_max / max |scale|` over the step (a fixed
+/// point of three passes), within `growth × previous`, `max_dt` and the end.
+fn adaptive_step(
+    scale: &impl Fn(f64) -> f64,
+    t: f64,
+    t_end: f64,
+    dt_max: f64,
+    max_dt: f64,
+    previous: Option<f64>,
+) -> f64 {
+    let cap = previous.map_or(max_dt, |p| (1.2 * p).min(max_dt));
+    let mut dt = cap;
+    for _ in 0..3 {
+        let s = [t, t + 0.5 * dt, t + dt]
+            .map(|x| scale(x).abs())
+            .into_iter()
+            .fold(0.0, f64::max);
+        dt = if s > 0.0 { (dt_max / s).min(cap) } else { cap };
+    }
+    dt.min(t_end - t)
+}
+
 /// Advances `gamma0` with `scheme` to `t_end` with the face flux `base × scale(t)`
-/// (the scale at mid-step), steps of equal length at most `dt_max`.
+/// (the scale at mid-step), each step at most `dt_max` at scale 1.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn run(
     scheme: &mut dyn InterfaceScheme,
@@ -162,10 +196,11 @@ pub(crate) fn run(
     scale: impl Fn(f64) -> f64,
     t_end: f64,
     dt_max: f64,
+    stepping: Stepping,
 ) -> Result<RunResult, String> {
     let g = gamma0.grid().clone();
-    let steps = (t_end / dt_max).ceil() as usize;
-    let dt = t_end / steps as f64;
+    let uniform_steps = (t_end / dt_max).ceil() as usize;
+    let uniform_dt = t_end / uniform_steps as f64;
     let mut gamma = gamma0.clone();
     let mut flux = base.clone();
     let mut lflux = StaggeredVector::zeros(&g);
@@ -173,8 +208,15 @@ pub(crate) fn run(
     let mut overshoot: f64 = 0.0;
     let mut inflow = 0.0;
     let start = Instant::now();
-    for step in 0..steps {
-        let t = step as f64 * dt;
+    let (mut t, mut step, mut previous) = (0.0, 0usize, None);
+    while t < t_end * (1.0 - 1e-12) {
+        let dt = match stepping {
+            Stepping::Uniform => uniform_dt,
+            Stepping::Adaptive { max_dt } => {
+                adaptive_step(&scale, t, t_end, dt_max, max_dt, previous)
+            }
+        };
+        previous = Some(dt);
         let s = scale(t + 0.5 * dt);
         flux.x.par_set_interior(|[i, j, k]| s * base.x.get(i, j, k));
         flux.z.par_set_interior(|[i, j, k]| s * base.z.get(i, j, k));
@@ -190,7 +232,13 @@ pub(crate) fn run(
             .map_err(|e| e.to_string())?;
         overshoot = overshoot.max(-info.min).max(info.max - 1.0);
         inflow += info.boundary_inflow;
+        t = match stepping {
+            Stepping::Uniform => (step + 1) as f64 * uniform_dt,
+            Stepping::Adaptive { .. } => t + dt,
+        };
+        step += 1;
     }
+    let steps = step;
     let seconds = start.elapsed().as_secs_f64();
     let h2 = g.cell_volume() / g.h(Axis::Y);
     let e1 = gamma.par_sum(|[i, j, k], v| (v - gamma0.get(i, j, k)).abs()) * h2;
@@ -315,7 +363,16 @@ fn zalesak(mode: Mode) -> Result<Outcome, String> {
         let mut e1 = [0.0; 2];
         for (s, scheme) in ss.iter_mut().enumerate() {
             let name = scheme.name();
-            let r = run(scheme.as_mut(), &gamma0, &b, &base, |_| 1.0, t_end, dt)?;
+            let r = run(
+                scheme.as_mut(),
+                &gamma0,
+                &b,
+                &base,
+                |_| 1.0,
+                t_end,
+                dt,
+                Stepping::Uniform,
+            )?;
             let tag = format!("{name}-{n}");
             metrics.push(Metric::info(
                 format!("{tag}-E1"),
@@ -380,6 +437,14 @@ fn zalesak(mode: Mode) -> Result<Outcome, String> {
 
 /// The single vortex (T = 8, disc R = 0.15 at (0.5, 0.75), Courant 0.5) on `n × n`
 /// cells, run with each scheme of [`schemes`] in its order (geometric, algebraic).
+/// The single vortex's time stepping: the reference's (TwoPhaseFlow's
+/// `test-vortexShearedDisc`: `adjustTimeStep yes`, `maxAlphaCo 0.5`, `maxDeltaT 0.05`).
+/// The flux follows cos(πt/T), so the steps lengthen as it slows.
+pub(crate) const VORTEX_STEPPING: Stepping = Stepping::Adaptive { max_dt: 0.05 };
+
+/// The single-vortex runs at N = `n`: `(label, result)` for the geometric scheme with
+/// ELVIRA normals (`geometric`), with LVIRA normals (`geometric-lvira`) and the algebraic
+/// scheme (`algebraic`), each with [`VORTEX_STEPPING`].
 pub(crate) fn single_vortex_runs(n: usize) -> Result<Vec<(&'static str, RunResult)>, String> {
     let period = 8.0;
     let psi = |x: f64, z: f64| (PI * x).sin().powi(2) * (PI * z).sin().powi(2) / PI;
@@ -387,10 +452,23 @@ pub(crate) fn single_vortex_runs(n: usize) -> Result<Vec<(&'static str, RunResul
     let b = Boundaries::walls(&g);
     let base = stream_flux(&g, psi);
     let gamma0 = disc(&g, [0.5, 0.75], 0.15);
-    let mut ss = schemes(&g)?;
-    let dt = step_limit(&base, 0.5, &[ss[0].as_ref(), ss[1].as_ref()]);
+    let [geo, alg] = schemes(&g)?;
+    let lvira = GeometricScheme::new(
+        &g,
+        GeometricParams {
+            normal: NormalMethod::Lvira,
+            ..GeometricParams::default()
+        },
+    )
+    .map_err(|e| e.to_string())?;
+    let mut ss: [(&'static str, Box<dyn InterfaceScheme>); 3] = [
+        ("geometric", geo),
+        ("geometric-lvira", Box::new(lvira)),
+        ("algebraic", alg),
+    ];
+    let dt = step_limit(&base, 0.5, &[ss[0].1.as_ref(), ss[2].1.as_ref()]);
     let mut out = Vec::new();
-    for scheme in ss.iter_mut() {
+    for (label, scheme) in ss.iter_mut() {
         let r = run(
             scheme.as_mut(),
             &gamma0,
@@ -399,8 +477,9 @@ pub(crate) fn single_vortex_runs(n: usize) -> Result<Vec<(&'static str, RunResul
             |t| (PI * t / period).cos(),
             period,
             dt,
+            VORTEX_STEPPING,
         )?;
-        out.push((scheme.name(), r));
+        out.push((*label, r));
     }
     Ok(out)
 }
@@ -414,31 +493,39 @@ fn single_vortex(mode: Mode) -> Result<Outcome, String> {
     let rdf = iso_advector("plicRDF");
     let at = |v: &[(f64, f64)], n: usize| v.iter().find(|p| p.0 == n as f64).map(|p| p.1);
     let mut metrics = Vec::new();
-    let mut series: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
+    let mut series: [Vec<(f64, f64)>; 3] = [Vec::new(), Vec::new(), Vec::new()];
     for &n in sizes {
         for (s, (name, r)) in single_vortex_runs(n)?.into_iter().enumerate() {
             let tag = format!("{name}-{n}");
             let source = format!(
-                "E1 = Σ|γ(T) − γ(0)|h², T = 8, Courant ½Σ|φ|Δt/V ≤ 0.5 ({} steps); {}",
+                "E1 = Σ|γ(T) − γ(0)|h², T = 8, the reference's steps (Courant ½Σ|φ|Δt/V ≤ 0.5, Δt ≤ 0.05, ×1.2 at most: {} steps); {}",
                 r.steps,
-                if s == 0 {
-                    format!("PLIC with {NORMAL_2D:?} normals (2-D), Weymouth–Yue split")
-                } else {
-                    "compression C_γ = 1 + MULES".to_string()
+                match s {
+                    0 => "PLIC with ELVIRA normals (2-D), Weymouth–Yue split".to_string(),
+                    1 => "PLIC with LVIRA normals (2-D), Weymouth–Yue split".to_string(),
+                    _ => "compression C_γ = 1 + MULES".to_string(),
                 }
             );
             let reference = match (at(&iso, n), at(&rdf, n)) {
                 (Some(a), Some(b)) => Some(a.min(b)),
                 _ => None,
             };
-            // The target is E1 ≤ min(isoAlpha, plicRDF) at 64² and 128² (the
-            // reference). The split PLIC scheme is level with isoAlpha (2–6 % above) and
-            // misses plicRDF at 64² by ~18 %, so the pass window is 1.1 × isoAlpha: a
-            // regression guard at isoAdvector's accuracy, not the target.
-            let windowed = s == 0 && n >= 64;
+            // The target: E1 ≤ min(isoAlpha, plicRDF) at 64² and 128², on the
+            // reference's time stepping. LVIRA meets it (7.81e-3 against 8.16e-3 at 64²,
+            // 1.395e-3 against 1.469e-3 at 128²); the margin at 64² is of the order of
+            // the figure's sensitivity — a 12-step instead of 24-step LVIRA search moves
+            // it by 4 % — so the window is the target itself, not a tighter one. ELVIRA
+            // (8.12e-3, 1.551e-3: 6 % over isoAlpha at 128²) keeps its regression guard
+            // of 1.1 × isoAlpha. On uniform steps (the 1,329 and 2,660 steps of the
+            // Courant limit at t = 0) ELVIRA gave 9.64e-3 and 1.558e-3.
+            let target = s == 1 && n >= 64;
+            let guard = s == 0 && n >= 64;
             let iso_n = at(&iso, n);
             let source = match reference {
-                Some(_) if windowed => format!(
+                Some(_) if target => format!(
+                    "{source}; reference and window: min(isoAlpha, plicRDF) (the target); {ISO_SOURCE}"
+                ),
+                Some(_) if guard => format!(
                     "{source}; reference: min(isoAlpha, plicRDF) (the target); window: ≤ 1.1 × isoAlpha at this N; {ISO_SOURCE}"
                 ),
                 Some(_) => format!("{source}; reference: min(isoAlpha, plicRDF), {ISO_SOURCE}"),
@@ -447,8 +534,11 @@ fn single_vortex(mode: Mode) -> Result<Outcome, String> {
             let mut m = Metric::new(format!("{tag}-E1"), r.e1, "1", source);
             if let Some(r) = reference {
                 m = m.reference(r);
+                if target {
+                    m = m.upper(r);
+                }
             }
-            if let (true, Some(a)) = (windowed, iso_n) {
+            if let (true, Some(a)) = (guard, iso_n) {
                 m = m.upper(1.1 * a);
             }
             metrics.push(m);
@@ -462,7 +552,10 @@ fn single_vortex(mode: Mode) -> Result<Outcome, String> {
             series[s].push((n as f64, r.e1));
         }
     }
-    for (s, name) in ["geometric", "algebraic"].iter().enumerate() {
+    for (s, name) in ["geometric", "geometric-lvira", "algebraic"]
+        .iter()
+        .enumerate()
+    {
         for w in series[s].windows(2) {
             let order = (w[0].1 / w[1].1).ln() / (w[1].0 / w[0].0).ln();
             let mut m = Metric::new(
@@ -471,7 +564,7 @@ fn single_vortex(mode: Mode) -> Result<Outcome, String> {
                 "1",
                 "observed order log(E1 coarse / E1 fine) / log 2",
             );
-            if s == 0 && w[0].0 >= 64.0 {
+            if s < 2 && w[0].0 >= 64.0 {
                 // isoAdvector's own orders are 2.7 (isoAlpha) and 1.8 (plicRDF) there.
                 m = m.lower(1.0);
             }
@@ -487,8 +580,13 @@ fn single_vortex(mode: Mode) -> Result<Outcome, String> {
         y_label: "E1 = Σ|γ − γ_exact| h²".into(),
         log: true,
         series: [
-            scheme_series(&series),
+            scheme_series(&[series[0].clone(), series[2].clone()]),
             vec![
+                Series {
+                    label: "geometric (PLIC, Lvira, WY split)".into(),
+                    points: series[1].clone(),
+                    line: true,
+                },
                 Series {
                     label: "isoAdvector isoAlpha".into(),
                     points: refs(&iso),

@@ -1,8 +1,9 @@
 //! `cargo xtask bench interface`: accuracy against cost for each interface scheme and
 //! curvature method across resolutions, so a user can pick the cheapest method that
 //! meets an accuracy. Each figure is an error (the value) at the wall time its run took
-//! (the chart's x axis): the single-vortex shape error E1 of the algebraic and geometric
-//! schemes (`interface/single-vortex`'s set-up), and the static drop's spurious velocity
+//! (the chart's x axis): the single-vortex shape error E1 of the algebraic scheme and
+//! the geometric one with ELVIRA and LVIRA normals (`interface/single-vortex`'s set-up,
+//! on the reference's adaptive steps), and the static drop's spurious velocity
 //! with CSF and height-function curvature (`interface/static-drop`'s set-up, La = 12,000,
 //! to 10 capillary times), and the rising bubble's largest relative deviation from the
 //! reference for the four scheme and curvature pairs (`interface/rising-bubble`'s case 1
@@ -29,7 +30,7 @@ pub fn benches() -> Vec<BenchCase> {
     vec![
         BenchCase {
             name: "interface/vortex",
-            description: "single vortex T = 8 at 32², 64² (full: 128²), algebraic and geometric: E1 against wall time",
+            description: "single vortex T = 8 at 32², 64² (full: 128²), algebraic and geometric (ELVIRA, LVIRA): E1 against wall time",
             run: vortex,
         },
         BenchCase {

@@ -54,7 +54,8 @@ use crate::timestep::DtLimit;
 /// Parameters of [`GeometricScheme`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GeometricParams {
-    /// How the PLIC normal is estimated ([`NormalMethod::Elvira`] needs a 2-D grid).
+    /// How the PLIC normal is estimated ([`NormalMethod::Elvira`] and
+    /// [`NormalMethod::Lvira`] need a 2-D grid).
     pub normal: NormalMethod,
     /// Face Courant number of a sweep, `Δt |φ|/(ε h) ≤ courant`; WY's bound on
     /// boundedness is ½, so `0 < courant ≤ 0.5`.
@@ -94,9 +95,12 @@ impl GeometricScheme {
                 params.courant
             )));
         }
-        if params.normal == NormalMethod::Elvira && grid.dimension() != 2 {
+        if matches!(params.normal, NormalMethod::Elvira | NormalMethod::Lvira)
+            && grid.dimension() != 2
+        {
             return Err(FlowError::InvalidInput(format!(
-                "ELVIRA normals need a 2-D grid; this one has {} active axes",
+                "{:?} normals need a 2-D grid; this one has {} active axes",
+                params.normal,
                 grid.dimension()
             )));
         }

@@ -41,6 +41,10 @@ pub enum NormalMethod {
     Mixed,
     /// ELVIRA (Pilliod & Puckett 2004), 2-D grids only.
     Elvira,
+    /// LVIRA (Puckett 1991; Pilliod & Puckett 2004), 2-D grids only: the normal angle
+    /// that minimises the same 3 × 3 volume error as ELVIRA, searched continuously
+    /// (golden section) around ELVIRA's best candidate, never worse than it.
+    Lvira,
 }
 
 /// The 3 × 3 × 3 block of γ around a cell, `v[o₀ + 1][o₁ + 1][o₂ + 1]` for offsets
@@ -93,13 +97,13 @@ pub fn normal(block: &Block, method: NormalMethod) -> [f64; 3] {
         NormalMethod::Youngs => youngs(block),
         NormalMethod::CentredColumns => best_column(block).map_or([0.0; 3], |(m, _)| m),
         NormalMethod::Mixed => mixed(block),
-        NormalMethod::Elvira => {
-            if block.active.iter().filter(|a| **a).count() == 2 {
-                elvira(block)
-            } else {
-                mixed(block)
-            }
+        NormalMethod::Elvira | NormalMethod::Lvira
+            if block.active.iter().filter(|a| **a).count() != 2 =>
+        {
+            mixed(block)
         }
+        NormalMethod::Elvira => elvira(block),
+        NormalMethod::Lvira => lvira(block),
     }
 }
 
@@ -229,6 +233,54 @@ pub fn elvira(block: &Block) -> [f64; 3] {
         }
     }
     best.0
+}
+
+/// Golden-section steps of [`lvira`]: the bracket of ±[`LVIRA_BRACKET`] rad shrinks
+/// to 0.618²⁴ of itself, ≈ 3·10⁻⁶ rad.
+const LVIRA_STEPS: usize = 24;
+
+/// Half-width (rad) of the angle bracket [`lvira`] searches around ELVIRA's normal: the
+/// gap between ELVIRA's neighbouring candidates on a smooth interface is far smaller.
+const LVIRA_BRACKET: f64 = 0.25;
+
+/// LVIRA in the two active axes of `block`: the angle θ of `m = (cos θ, sin θ)` in
+/// those axes that minimises [`block_error`], by golden section over
+/// θ_E ± [`LVIRA_BRACKET`] from ELVIRA's θ_E; ELVIRA's normal when the search finds
+/// nothing better.
+pub fn lvira(block: &Block) -> [f64; 3] {
+    let start = elvira(block);
+    let axes: Vec<usize> = (0..3).filter(|&a| block.active[a]).collect();
+    let (a, b) = (axes[0], axes[1]);
+    let Some(e0) = block_error(block, start) else {
+        return start;
+    };
+    let at = |theta: f64| {
+        let mut m = [0.0; 3];
+        m[a] = theta.cos();
+        m[b] = theta.sin();
+        m
+    };
+    let err = |theta: f64| block_error(block, at(theta)).unwrap_or(f64::INFINITY);
+    let theta0 = start[b].atan2(start[a]);
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (theta0 - LVIRA_BRACKET, theta0 + LVIRA_BRACKET);
+    let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+    let (mut f1, mut f2) = (err(x1), err(x2));
+    for _ in 0..LVIRA_STEPS {
+        if f1 < f2 {
+            hi = x2;
+            (x2, f2) = (x1, f1);
+            x1 = hi - r * (hi - lo);
+            f1 = err(x1);
+        } else {
+            lo = x1;
+            (x1, f1) = (x2, f2);
+            x2 = lo + r * (hi - lo);
+            f2 = err(x2);
+        }
+    }
+    let (theta, best) = if f1 < f2 { (x1, f1) } else { (x2, f2) };
+    if best < e0 { at(theta) } else { start }
 }
 
 fn normalise(m: [f64; 3]) -> [f64; 3] {
