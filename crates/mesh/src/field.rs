@@ -343,6 +343,29 @@ impl<L: Location> Field<L> {
         slabs.iter().sum()
     }
 
+    /// Largest `f([i, j, k], sample)` over the interior samples, in parallel over
+    /// z-slabs (−∞ for an empty field; a NaN from `f` is skipped, as `f64::max` does).
+    pub fn par_max(&self, f: impl Fn([isize; 3], Real) -> Real + Sync) -> Real {
+        let (n, g, stride) = (self.n, self.g, self.stride);
+        self.data
+            .par_chunks(stride[2])
+            .enumerate()
+            .skip(g[2])
+            .take(n[2])
+            .map(|(c, chunk)| {
+                let k = c as isize - g[2] as isize;
+                let mut m = Real::NEG_INFINITY;
+                for j in 0..n[1] {
+                    let row = (j + g[1]) * stride[1] + g[0];
+                    for (i, &v) in chunk[row..row + n[0]].iter().enumerate() {
+                        m = m.max(f([i as isize, j as isize, k], v));
+                    }
+                }
+                m
+            })
+            .reduce(|| Real::NEG_INFINITY, Real::max)
+    }
+
     /// Sum of the interior samples (deterministic, see [`Field::par_sum`]).
     pub fn interior_sum(&self) -> Real {
         self.par_sum(|_, v| v)

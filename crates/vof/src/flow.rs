@@ -128,6 +128,8 @@ pub struct FlowModel {
     density: CellField,
     viscosity: CellField,
     rho_face: StaggeredVector,
+    /// [`viscous_rate`] of the current properties (s⁻¹).
+    viscous_stiffness: f64,
     coefficients_dirty: bool,
     mask: StaggeredVector,
     adv: FaceVelocity,
@@ -226,6 +228,7 @@ impl FlowModel {
             density: CellField::filled(grid, fluid.density),
             viscosity: CellField::filled(grid, fluid.viscosity),
             rho_face: StaggeredVector::filled(grid, fluid.density),
+            viscous_stiffness: 0.0,
             coefficients_dirty: true,
             mask,
             adv: FaceVelocity::zeros(grid),
@@ -244,6 +247,7 @@ impl FlowModel {
             solver,
         };
         m.fill_velocity_ghosts(0.0)?;
+        m.update_viscous_stiffness();
         Ok(m)
     }
 
@@ -376,7 +380,14 @@ impl FlowModel {
         )?;
         cell_to_face(&self.density, &mut self.rho_face)?;
         self.coefficients_dirty = true;
+        self.update_viscous_stiffness();
         Ok(())
+    }
+
+    /// The viscous step limit's stiffness for the current μ and ρ_f (they change only
+    /// here and at construction); `grad`, free between steps, holds the scratch.
+    fn update_viscous_stiffness(&mut self) {
+        self.viscous_stiffness = viscous_rate(&self.viscosity, &self.rho_face, &mut self.grad);
     }
 
     /// The flow's time-step limits at the current state ([`crate::timestep`]).
@@ -395,7 +406,7 @@ impl FlowModel {
             };
             rate += umax / h[a];
         }
-        let stiffness = viscous_rate(&self.viscosity, &self.rho_face);
+        let stiffness = self.viscous_stiffness;
         let advective = if rate > 0.0 {
             self.params.cfl / rate
         } else {

@@ -7,6 +7,7 @@
 //! get the right stress. Explicit in time: stable for
 //! `Δt ≤ ρ / (2μ Σ_a h_a⁻²)` times a safety factor ([`crate::timestep`]).
 
+use rayon::prelude::*;
 use sluice_mesh::{Axis, CellField, FaceLocation, FaceVelocity, Field};
 
 use super::View;
@@ -89,40 +90,47 @@ fn viscous_axis<L: FaceLocation>(u: &FaceVelocity, mu: &CellField, out: &mut Fie
 /// the cell-wise ν = μ/ρ misses (a glycerol column under air blew up at that bound). The
 /// √(ρ_f/ρ_g) scaling keeps the heavy neighbours of such a control volume, which barely
 /// move, from counting at full weight. A neighbour outside the domain (a ghost) counts
-/// with the density of `f`.
-pub fn viscous_rate(mu: &CellField, rho: &FaceVelocity) -> f64 {
-    rate_axis(mu, rho, &rho.x)
-        .max(rate_axis(mu, rho, &rho.y))
-        .max(rate_axis(mu, rho, &rho.z))
+/// with the density of `f`. `scratch` receives 1/√ρ of every face sample.
+pub fn viscous_rate(mu: &CellField, rho: &FaceVelocity, scratch: &mut FaceVelocity) -> f64 {
+    // 1/√ρ of every sample, ghosts included (0 where a ghost holds no density).
+    for (out, inp) in [
+        (scratch.x.data_mut(), rho.x.data()),
+        (scratch.y.data_mut(), rho.y.data()),
+        (scratch.z.data_mut(), rho.z.data()),
+    ] {
+        out.par_iter_mut().zip(inp.par_iter()).for_each(|(o, &r)| {
+            *o = if r > 0.0 && r.is_finite() {
+                1.0 / r.sqrt()
+            } else {
+                0.0
+            };
+        });
+    }
+    let isr: &FaceVelocity = scratch;
+    rate_axis(mu, isr, &rho.x)
+        .max(rate_axis(mu, isr, &rho.y))
+        .max(rate_axis(mu, isr, &rho.z))
 }
 
-fn rate_axis<L: FaceLocation>(mu: &CellField, rho_all: &FaceVelocity, rho: &Field<L>) -> f64 {
+fn rate_axis<L: FaceLocation>(mu: &CellField, isr: &FaceVelocity, rho: &Field<L>) -> f64 {
     let grid = rho.grid();
     let a = L::AXIS.index();
     if !grid.is_active(L::AXIS) {
         return 0.0;
     }
     let m = View::new(mu);
-    let r = [
-        View::new(&rho_all.x),
-        View::new(&rho_all.y),
-        View::new(&rho_all.z),
-    ];
+    let r = [View::new(&isr.x), View::new(&isr.y), View::new(&isr.z)];
     let h = grid.spacing();
     let active = Axis::ALL.map(|b| grid.is_active(b));
-    let mut worst: f64 = 0.0;
-    rho.for_each_interior(|f, rho_f| {
+    rho.par_max(|f, rho_f| {
+        let (pa, sra) = (r[a].index(f), r[a].stride(a));
+        let sqrt_f = 1.0 / r[a].get(pa);
         // √(ρ_f/ρ_g) of the sample at storage position `p` of component `c`.
         let weight = |c: usize, p: isize| {
-            let rg = r[c].get(p);
-            if rg > 0.0 && rg.is_finite() {
-                (rho_f / rg).sqrt()
-            } else {
-                1.0
-            }
+            let w = r[c].get(p);
+            if w > 0.0 { sqrt_f * w } else { 1.0 }
         };
         let (pm, sma) = (m.index(f), m.stride(a));
-        let (pa, sra) = (r[a].index(f), r[a].stride(a));
         // Normal stress: 2μ/h_a² to the neighbours along a, through the two cells.
         let (mu_lo, mu_hi) = (m.get(pm - sma), m.get(pm));
         let na = 2.0 / (h[a] * h[a]);
@@ -152,7 +160,7 @@ fn rate_axis<L: FaceLocation>(mu: &CellField, rho_all: &FaceVelocity, rho: &Fiel
                 off += nab * mu_e * (weight(b, q) + weight(b, q - sba));
             }
         }
-        worst = worst.max((diag + off) / rho_f);
-    });
-    worst
+        (diag + off) / rho_f
+    })
+    .max(0.0)
 }
