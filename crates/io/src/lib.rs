@@ -61,7 +61,9 @@
 //! Boundary kinds: `NoSlipWall`, `FreeSlipWall`, `VelocityInlet(speed: Constant(v) |
 //! Pulse(t0, t1, on, off) | Table([(t, v), …]), liquid_fraction)`,
 //! `PressureOutlet(pressure, backflow_liquid_fraction)`, `Periodic` (whole sides, in
-//! pairs). A patch is `(name, side: ZMin, x: (from, to), y: (from, to), kind)` with
+//! pairs); `boundaries.contact_angle: (z_min: 60.0, …)` sets static contact angles
+//! (degrees, through the liquid) per wall side. A patch is `(name, side: ZMin, x: (from,
+//! to), y: (from, to), kind, contact_angle)` (the angle optional, walls only) with
 //! ranges **in metres** along the side's tangential axes (an omitted range covers the
 //! whole side); ranges must fall on cell faces to 1e-6 of a cell and are converted to
 //! whole-cell indices of [`sluice_mesh::Patch`].

@@ -290,6 +290,29 @@ const BAD: &[(&str, &[Expected])] = &[
             ),
         ],
     ),
+    (
+        "25-patch-contact-angle.ron",
+        &[
+            (
+                "boundaries.patches",
+                10,
+                9,
+                "a contact angle other than 90° but no surface tension",
+            ),
+            (
+                "boundaries.patches[0].contact_angle",
+                11,
+                80,
+                "60° on patch 'vent', which is PressureOutlet; expected a wall",
+            ),
+            (
+                "boundaries.patches[1].contact_angle",
+                12,
+                75,
+                "0°; expected 0 < θ < 180",
+            ),
+        ],
+    ),
 ];
 
 #[test]

@@ -16,9 +16,9 @@ use sluice_io::output::{CsvSeries, FieldData, OutputError, VtkSeries};
 use sluice_io::scene::{Curvature, FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
 use sluice_mesh::{Axis, CellField, Grid, Vec3};
 use sluice_vof::{
-    AlgebraicParams, CurvatureMethod, FlowError, FlowParams, Fluid, Forcing, GeometricParams,
-    Mixture, NormalMethod, PreconditionerKind, SolveError, SolveParams, SurfaceTension,
-    TimeStepControl, TwoPhaseModel,
+    AlgebraicParams, ContactAngles, CurvatureMethod, FlowError, FlowParams, Fluid, Forcing,
+    GeometricParams, Mixture, NormalMethod, PreconditionerKind, SolveError, SolveParams,
+    SurfaceTension, TimeStepControl, TwoPhaseModel,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -156,7 +156,10 @@ impl FlowSimulation {
             (true, Curvature::HeightFunction) => Some(SurfaceTension {
                 coefficient: sigma,
                 curvature: CurvatureMethod::HeightFunction,
-                contact_angles: scene.boundaries.contact_angle.radians(),
+                contact_angles: ContactAngles {
+                    sides: scene.boundaries.contact_angle.radians(),
+                    patches: scene.boundaries.patch_contact_angles(),
+                },
             }),
         };
         let numerics = &scene.numerics;

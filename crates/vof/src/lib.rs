@@ -94,7 +94,7 @@ pub use pressure::{
     PreconditionerKind, PressureSolver, SolveInfo, SolveParams,
 };
 pub use surface_tension::{
-    CurvatureMethod, NEUTRAL_ANGLE, SurfaceForce, SurfaceTension, capillary_dt,
+    ContactAngles, CurvatureMethod, NEUTRAL_ANGLE, SurfaceForce, SurfaceTension, capillary_dt,
 };
 pub use timestep::{DtLimit, DtLimits, TimeStepControl};
 pub use two_phase::{FlowState, TwoPhaseLimits, TwoPhaseModel, TwoPhaseStepInfo};

@@ -259,9 +259,11 @@ impl TwoPhaseModel {
     }
 
     /// Sets the surface tension (σ = 0, the default, switches it off and frees its work
-    /// fields). Errors as [`SurfaceTension::validate`].
+    /// fields). Errors as [`SurfaceTension::validate`], and on a contact angle for a
+    /// patch the boundaries do not have as a wall ([`SurfaceTension::check_patches`]).
     pub fn set_surface_tension(&mut self, surface: SurfaceTension) -> Result<(), FlowError> {
         surface.validate()?;
+        surface.check_patches(self.flow.boundaries())?;
         self.surface = if surface.is_active() {
             Some(SurfaceForce::new(self.flow.grid(), surface)?)
         } else {
@@ -274,7 +276,7 @@ impl TwoPhaseModel {
     pub fn surface_tension(&self) -> SurfaceTension {
         self.surface
             .as_ref()
-            .map_or_else(SurfaceTension::default, |s| *s.params())
+            .map_or_else(SurfaceTension::default, |s| s.params().clone())
     }
 
     /// The surface force of the last step (curvature, face force), `None` when σ = 0.

@@ -11,10 +11,10 @@ mod common;
 use std::f64::consts::PI;
 
 use common::disc;
-use sluice_mesh::{Boundaries, Grid, PatchKind, Side};
+use sluice_mesh::{Boundaries, Grid, Patch, PatchKind, Side};
 use sluice_vof::{
-    CurvatureMethod, FlowParams, Fluid, Forcing, GeometricParams, Mixture, NormalMethod,
-    SurfaceTension, TwoPhaseModel,
+    ContactAngles, CurvatureMethod, FlowParams, Fluid, Forcing, GeometricParams, Mixture,
+    NormalMethod, SurfaceTension, TwoPhaseModel,
 };
 
 /// θ from `A / H²` by bisection on (0, π).
@@ -32,17 +32,31 @@ fn cap_angle(ratio: f64) -> f64 {
     0.5 * (lo + hi)
 }
 
+/// The floor of the drop's box: free-slip, with an optional wall patch `(name, from, to)`
+/// over the cells `from..to` along x.
+type FloorPatch = Option<(&'static str, usize, usize)>;
+
 /// The drop of radius 0.25 on the floor of a 1 × 0.5 box of 48 × 24 cells (R/h = 12),
-/// floor contact angle `theta`, run for 2 time units (16 capillary times √(ρR³/σ),
-/// 1.6 viscous times R²/ν); returns the angle read from the final shape (rad) and the
+/// contact angles `angles`, run for 2 time units (16 capillary times √(ρR³/σ), 1.6
+/// viscous times R²/ν); returns the angle read from the final shape (rad) and the
 /// liquid area error.
-fn sessile_drop(theta: f64) -> (f64, f64) {
+fn sessile_drop(angles: ContactAngles, patch: FloorPatch) -> (f64, f64) {
     let n = 48;
     let h = 1.0 / n as f64;
     let g = Grid::from_extent([0.0; 3], [1.0, h, 0.5], [n, 1, n / 2]).unwrap();
     let mut sides: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::NoSlipWall);
     sides[Side::ZMin as usize] = PatchKind::FreeSlipWall;
-    let b = Boundaries::new(&g, sides, Vec::new()).unwrap();
+    let patches = patch
+        .map(|(name, from, to)| Patch {
+            name: name.into(),
+            side: Side::ZMin,
+            lo: [from, 0],
+            hi: [to, 1],
+            kind: PatchKind::FreeSlipWall,
+        })
+        .into_iter()
+        .collect();
+    let b = Boundaries::new(&g, sides, patches).unwrap();
     let gamma = disc(&g, [0.5, 0.0], 0.25);
     let fluid = Fluid {
         density: 1.0,
@@ -64,8 +78,6 @@ fn sessile_drop(theta: f64) -> (f64, f64) {
         &gamma,
     )
     .unwrap();
-    let mut angles = [PI / 2.0; 6];
-    angles[Side::ZMin as usize] = theta;
     m.set_surface_tension(SurfaceTension {
         coefficient: 1.0,
         curvature: CurvatureMethod::HeightFunction,
@@ -105,7 +117,8 @@ fn cap_relation_inverts() {
 #[test]
 fn sessile_drop_takes_the_wall_angle() {
     for deg in [60.0_f64, 120.0] {
-        let (theta, area_err) = sessile_drop(deg.to_radians());
+        let angles = ContactAngles::neutral().with_side(Side::ZMin, deg.to_radians());
+        let (theta, area_err) = sessile_drop(angles, None);
         println!(
             "contact angle {deg}°: measured {:.2}°, area error {area_err:.1e}",
             theta.to_degrees()
@@ -119,8 +132,30 @@ fn sessile_drop_takes_the_wall_angle() {
     }
 }
 
+/// A wall patch's own angle overrides its side's: the floor is 120° except for a
+/// patch of 60° under the drop (x from 0.125 to 0.875, the drop spans 0.25–0.75 and
+/// spreads), and the drop takes the patch's 60°; with the patch's angle ignored it
+/// would take the side's 120°. Measured: the same 59.95° as a 60° side.
+#[test]
+fn a_wall_patch_angle_overrides_its_side() {
+    let angles = ContactAngles::neutral()
+        .with_side(Side::ZMin, 120f64.to_radians())
+        .with_patch("wetting strip", 60f64.to_radians());
+    let (theta, area_err) = sessile_drop(angles, Some(("wetting strip", 6, 42)));
+    println!(
+        "patch 60° on a 120° floor: measured {:.2}°, area error {area_err:.1e}",
+        theta.to_degrees()
+    );
+    assert!(
+        (theta.to_degrees() - 60.0).abs() < 3.0,
+        "drop {:.2}°",
+        theta.to_degrees()
+    );
+    assert!(area_err < 1e-12, "area error {area_err:e}");
+}
+
 /// Angles out of (0, π) and angles other than 90° with CSF curvature are refused,
-/// naming the side.
+/// naming the side or patch; so is an angle for a patch the boundaries lack.
 #[test]
 fn bad_contact_angles_are_refused() {
     let mut s = SurfaceTension {
@@ -128,11 +163,29 @@ fn bad_contact_angles_are_refused() {
         curvature: CurvatureMethod::HeightFunction,
         ..SurfaceTension::default()
     };
-    s.contact_angles[Side::XMax as usize] = PI;
+    s.contact_angles = ContactAngles::neutral().with_side(Side::XMax, PI);
     let e = s.validate().unwrap_err().to_string();
     assert!(e.contains("XMax") && e.contains("0 < θ < π"), "{e}");
-    s.contact_angles[Side::XMax as usize] = 1.0;
+    s.contact_angles = ContactAngles::neutral().with_side(Side::XMax, 1.0);
     s.curvature = CurvatureMethod::default();
     let e = s.validate().unwrap_err().to_string();
     assert!(e.contains("needs height-function curvature"), "{e}");
+    s.curvature = CurvatureMethod::HeightFunction;
+    s.contact_angles = ContactAngles::neutral().with_patch("strip", 0.0);
+    let e = s.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("patch 'strip'") && e.contains("0 < θ < π"),
+        "{e}"
+    );
+    // A patch the boundaries do not have.
+    let g = Grid::from_extent([0.0; 3], [1.0, 0.1, 1.0], [10, 1, 10]).unwrap();
+    s.contact_angles = ContactAngles::neutral().with_patch("strip", 1.0);
+    let e = s
+        .check_patches(&Boundaries::walls(&g))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("patch 'strip', which the boundaries do not have"),
+        "{e}"
+    );
 }

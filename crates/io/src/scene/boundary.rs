@@ -196,6 +196,10 @@ pub struct PatchSpec {
     pub z: Option<(f64, f64)>,
     /// What the patch does.
     pub kind: BoundaryKind,
+    /// Static contact angle of a wall patch (degrees, through the liquid), overriding
+    /// its side's `boundaries.contact_angle`. Default: the side's.
+    #[serde(default)]
+    pub contact_angle: Option<f64>,
 }
 
 impl PatchSpec {
@@ -360,7 +364,8 @@ impl ContactAngles {
         })
     }
 
-    /// Whether any side has an angle other than 90°.
+    /// Whether any side has an angle other than 90° (patch angles: see
+    /// [`BoundarySpec::any_contact_angle`]).
     pub fn any_set(&self) -> bool {
         Side::ALL
             .iter()
@@ -387,6 +392,23 @@ impl Default for BoundarySpec {
 const SIDE_KEYS: [&str; 6] = ["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
 
 impl BoundarySpec {
+    /// Whether a side or a patch has a contact angle other than 90°.
+    pub fn any_contact_angle(&self) -> bool {
+        self.contact_angle.any_set()
+            || self
+                .patches
+                .iter()
+                .any(|p| p.contact_angle.is_some_and(|a| a != 90.0))
+    }
+
+    /// The patch contact angles `(patch name, radians)` given in the scene.
+    pub fn patch_contact_angles(&self) -> Vec<(String, f64)> {
+        self.patches
+            .iter()
+            .filter_map(|p| p.contact_angle.map(|a| (p.name.clone(), a.to_radians())))
+            .collect()
+    }
+
     /// The kind of `side` (its own entry, else `default`).
     pub fn side_kind(&self, side: Side) -> &BoundaryKind {
         let own = match side {
@@ -503,6 +525,23 @@ impl BoundarySpec {
                         );
                     }
                     c.at("kind", |c| patch.kind.check(c, has_liquid, has_gas));
+                    if let Some(deg) = patch.contact_angle {
+                        if !(deg > 0.0 && deg < 180.0) {
+                            c.error("contact_angle", format!("{deg}°; expected 0 < θ < 180"));
+                        } else if !matches!(
+                            patch.kind,
+                            BoundaryKind::NoSlipWall | BoundaryKind::FreeSlipWall
+                        ) {
+                            c.error(
+                                "contact_angle",
+                                format!(
+                                    "{deg}° on patch '{}', which is {}; expected a wall (NoSlipWall or FreeSlipWall)",
+                                    patch.name,
+                                    patch.kind.to_patch_kind().name()
+                                ),
+                            );
+                        }
+                    }
                     match patch.cell_ranges(domain) {
                         Err((key, msg)) => c.error(&key, msg),
                         Ok((lo, hi)) => {

@@ -130,17 +130,22 @@ impl Scene {
         });
         c.at("coupling", |c| self.coupling.check(c));
         c.at("numerics", |c| self.numerics.check(c));
-        if self.boundaries.contact_angle.any_set() {
+        if self.boundaries.any_contact_angle() {
+            let key = if self.boundaries.contact_angle.any_set() {
+                "boundaries.contact_angle"
+            } else {
+                "boundaries.patches"
+            };
             if !self.has_surface_tension() {
                 c.error(
-                    "boundaries.contact_angle",
+                    key,
                     "a contact angle other than 90° but no surface tension; expected fluids.surface_tension > 0 with a liquid and a gas",
                 );
             } else if self.numerics.curvature != Curvature::HeightFunction {
                 c.error(
                     "numerics.curvature",
                     format!(
-                        "{:?} with a contact angle other than 90° in boundaries.contact_angle; expected HeightFunction, which imposes the angle",
+                        "{:?} with a contact angle other than 90° in {key}; expected HeightFunction, which imposes the angle",
                         self.numerics.curvature
                     ),
                 );

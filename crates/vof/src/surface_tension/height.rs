@@ -66,6 +66,7 @@ use sluice_mesh::{
     Axis, Boundaries, CellField, Grid, MeshError, PatchKind, Side, fill_ghosts, liquid_fraction_bc,
 };
 
+use super::ContactAngles;
 use super::curvature::CsfCurvature;
 
 /// `γ` in `(ε, 1 − ε)` marks an interface cell; `γ ≤ ε` is empty, `γ ≥ 1 − ε` full.
@@ -108,6 +109,8 @@ pub struct HeightStats {
 pub struct HeightCurvature {
     /// `cot θ` of the static contact angle of the walls of each side (0 for 90°).
     cot: [f64; 6],
+    /// `(patch name, cot θ)` of the wall patches with their own angle.
+    patch_cot: Vec<(String, f64)>,
     gamma: CellField,
     kappa: CellField,
     csf: CsfCurvature,
@@ -125,25 +128,31 @@ const NEIGHBOURS: u8 = 4;
 impl HeightCurvature {
     /// Work fields for `grid`, with neutral (90°) walls.
     pub fn new(grid: &Grid) -> HeightCurvature {
-        HeightCurvature::with_contact_angles(grid, [std::f64::consts::FRAC_PI_2; 6])
+        HeightCurvature::with_contact_angles(grid, ContactAngles::neutral())
     }
 
     /// Work fields for `grid` with the static contact angles `angles` (radians, through
-    /// the liquid, in the order of [`Side`]) at the wall faces of each side. A height
+    /// the liquid) at the wall faces of each side and named patch. A height
     /// stencil that crosses a wall face (no-slip or free-slip) takes for the column
     /// beyond it the adjacent interior column's height plus `h cot θ` (Afkhami &
     /// Bussmann 2008, Int. J. Numer. Meth. Fluids 57:453), θ measured through the
     /// liquid; with θ = 90° that is the mirror ghosts' height. Angles must lie in
     /// (0, π); [`super::SurfaceTension::validate`] checks them.
-    pub fn with_contact_angles(grid: &Grid, angles: [f64; 6]) -> HeightCurvature {
+    pub fn with_contact_angles(grid: &Grid, angles: ContactAngles) -> HeightCurvature {
+        let cot = |t: f64| {
+            if t == std::f64::consts::FRAC_PI_2 {
+                0.0
+            } else {
+                1.0 / t.tan()
+            }
+        };
         HeightCurvature {
-            cot: angles.map(|t| {
-                if t == std::f64::consts::FRAC_PI_2 {
-                    0.0
-                } else {
-                    1.0 / t.tan()
-                }
-            }),
+            cot: angles.sides.map(cot),
+            patch_cot: angles
+                .patches
+                .iter()
+                .map(|(n, t)| (n.clone(), cot(*t)))
+                .collect(),
             gamma: CellField::zeros(grid),
             kappa: CellField::zeros(grid),
             csf: CsfCurvature::new(grid),
@@ -170,6 +179,7 @@ impl HeightCurvature {
         let walls = Walls {
             boundaries,
             cot: self.cot,
+            patch_cot: &self.patch_cot,
         };
         self.route.clear();
         (0..grid.cell_count())
@@ -367,10 +377,25 @@ fn for_offsets(tang: &[usize], mut f: impl FnMut([(usize, isize); 2], f64)) {
     }
 }
 
-/// The walls a height stencil may cross: the boundaries and `cot θ` per side.
+/// The walls a height stencil may cross: the boundaries, `cot θ` per side and per
+/// named patch.
 struct Walls<'a> {
     boundaries: &'a Boundaries,
     cot: [f64; 6],
+    patch_cot: &'a [(String, f64)],
+}
+
+impl Walls<'_> {
+    /// `cot θ` of the wall face of `side` at tangential cell `t`.
+    fn cot_at(&self, side: Side, t: [usize; 2]) -> f64 {
+        if !self.patch_cot.is_empty()
+            && let Some(p) = self.boundaries.patch_at(side, t)
+            && let Some((_, c)) = self.patch_cot.iter().find(|(n, _)| *n == p.name)
+        {
+            return *c;
+        }
+        self.cot[side as usize]
+    }
 }
 
 /// The height (m) along axis `a` of the column through `q`, a cell of the stencil that
@@ -402,7 +427,7 @@ fn wall_height(g: &CellField, walls: &Walls, q: [isize; 3], a: Axis, u: isize) -
         let t = [ub, vb].map(|x| inside[x.index()].clamp(0, n[x.index()] as isize - 1) as usize);
         match walls.boundaries.kind_at(side, t) {
             PatchKind::NoSlipWall | PatchKind::FreeSlipWall => {
-                lift += grid.h(b) * walls.cot[side as usize];
+                lift += grid.h(b) * walls.cot_at(side, t);
             }
             _ => inside[i] = q[i],
         }

@@ -23,6 +23,7 @@
 //! condition [`capillary_dt`].
 //! `σ = 0` switches the force off and costs nothing.
 
+pub mod contact;
 pub mod curvature;
 pub mod height;
 
@@ -31,6 +32,7 @@ use sluice_mesh::{
     fill_ghosts, liquid_fraction_bc,
 };
 
+pub use contact::{ContactAngles, NEUTRAL_ANGLE};
 pub use curvature::CsfCurvature;
 pub use height::{HeightCurvature, HeightStats};
 
@@ -67,24 +69,21 @@ impl Default for CurvatureMethod {
     }
 }
 
-/// The neutral static contact angle, 90° (zero-gradient γ at the wall).
-pub const NEUTRAL_ANGLE: f64 = std::f64::consts::FRAC_PI_2;
-
 /// The surface-tension parameters of a two-phase flow.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SurfaceTension {
     /// Surface-tension coefficient σ (N m⁻¹); 0 switches the force off.
     pub coefficient: f64,
     /// The curvature estimate.
     pub curvature: CurvatureMethod,
-    /// Static contact angle θ (radians, measured through the liquid) at the wall faces
-    /// of each side of the box, in the order of [`Side`] (x−, x+, y−, y+, z−, z+);
-    /// π/2, the default, is the neutral wall. Other angles need
+    /// Static contact angles θ (radians, measured through the liquid) at the wall faces,
+    /// per side of the box and per named wall patch ([`ContactAngles`]); π/2, the
+    /// default, is the neutral wall. Other angles need
     /// [`CurvatureMethod::HeightFunction`], which imposes them through the heights of
     /// the columns across the wall (Afkhami & Bussmann 2008; see
     /// [`height::HeightCurvature::with_contact_angles`]); inlets, outlets and periodic
     /// sides have none.
-    pub contact_angles: [f64; 6],
+    pub contact_angles: ContactAngles,
 }
 
 impl Default for SurfaceTension {
@@ -93,7 +92,7 @@ impl Default for SurfaceTension {
         SurfaceTension {
             coefficient: 0.0,
             curvature: CurvatureMethod::default(),
-            contact_angles: [NEUTRAL_ANGLE; 6],
+            contact_angles: ContactAngles::neutral(),
         }
     }
 }
@@ -104,7 +103,7 @@ impl SurfaceTension {
         SurfaceTension {
             coefficient,
             curvature: CurvatureMethod::default(),
-            contact_angles: [NEUTRAL_ANGLE; 6],
+            contact_angles: ContactAngles::neutral(),
         }
     }
 
@@ -128,18 +127,48 @@ impl SurfaceTension {
                 "prescribed curvature {k} 1/m; expected a finite number"
             )));
         }
-        for (side, &theta) in Side::ALL.iter().zip(&self.contact_angles) {
+        for (place, theta) in self.contact_angles.all() {
             if !(theta > 0.0 && theta < std::f64::consts::PI) {
                 return Err(FlowError::InvalidInput(format!(
-                    "contact angle {theta} rad at side {side:?}; expected 0 < θ < π"
+                    "contact angle {theta} rad at {place}; expected 0 < θ < π"
                 )));
             }
             if theta != NEUTRAL_ANGLE && self.curvature != CurvatureMethod::HeightFunction {
                 return Err(FlowError::InvalidInput(format!(
-                    "contact angle {:.1}° at side {side:?} needs height-function curvature; {:?} imposes only 90°",
+                    "contact angle {:.1}° at {place} needs height-function curvature; {:?} imposes only 90°",
                     theta.to_degrees(),
                     self.curvature
                 )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Errors on a patch angle whose name is not a wall patch of `boundaries` (naming
+    /// it and the wall patches there are).
+    pub fn check_patches(&self, boundaries: &Boundaries) -> Result<(), FlowError> {
+        for (name, _) in &self.contact_angles.patches {
+            match boundaries.patches().iter().find(|p| &p.name == name) {
+                Some(p) if matches!(p.kind, PatchKind::NoSlipWall | PatchKind::FreeSlipWall) => {}
+                Some(p) => {
+                    return Err(FlowError::InvalidInput(format!(
+                        "contact angle for patch '{name}', a {} patch; expected a wall patch",
+                        p.kind.name()
+                    )));
+                }
+                None => {
+                    let walls: Vec<&str> = boundaries
+                        .patches()
+                        .iter()
+                        .filter(|p| {
+                            matches!(p.kind, PatchKind::NoSlipWall | PatchKind::FreeSlipWall)
+                        })
+                        .map(|p| p.name.as_str())
+                        .collect();
+                    return Err(FlowError::InvalidInput(format!(
+                        "contact angle for patch '{name}', which the boundaries do not have; wall patches: {walls:?}"
+                    )));
+                }
             }
         }
         Ok(())
@@ -178,11 +207,12 @@ impl SurfaceForce {
     /// Work fields for `grid`; errors as [`SurfaceTension::validate`].
     pub fn new(grid: &Grid, params: SurfaceTension) -> Result<SurfaceForce, FlowError> {
         params.validate()?;
+        let heights = (params.curvature == CurvatureMethod::HeightFunction)
+            .then(|| HeightCurvature::with_contact_angles(grid, params.contact_angles.clone()));
         Ok(SurfaceForce {
             params,
             csf: CsfCurvature::new(grid),
-            heights: (params.curvature == CurvatureMethod::HeightFunction)
-                .then(|| HeightCurvature::with_contact_angles(grid, params.contact_angles)),
+            heights,
             gamma: CellField::zeros(grid),
             kappa: CellField::zeros(grid),
             force: StaggeredVector::zeros(grid),
@@ -214,9 +244,9 @@ impl SurfaceForce {
             }
             CurvatureMethod::Prescribed(k) => self.kappa.fill(k),
             CurvatureMethod::HeightFunction => {
-                let angles = self.params.contact_angles;
+                let angles = &self.params.contact_angles;
                 let hf = self.heights.get_or_insert_with(|| {
-                    HeightCurvature::with_contact_angles(gamma.grid(), angles)
+                    HeightCurvature::with_contact_angles(gamma.grid(), angles.clone())
                 });
                 let k = hf.compute(&self.gamma, boundaries, time)?;
                 self.kappa.copy_from(k)?;
