@@ -244,8 +244,9 @@ const LVIRA_STEPS: usize = 24;
 const LVIRA_BRACKET: f64 = 0.25;
 
 /// LVIRA in the two active axes of `block`: the angle θ of `m = (cos θ, sin θ)` in
-/// those axes that minimises [`block_error`], by golden section over
-/// θ_E ± [`LVIRA_BRACKET`] from ELVIRA's θ_E; ELVIRA's normal when the search finds
+/// those axes that minimises ELVIRA's 3 × 3 volume error `Σ_o (V(m, α − m·o) − γ_o)²`
+/// (α from the centre cell), by golden section over
+/// θ_E ± 0.25 rad from ELVIRA's θ_E (24 steps, to ≈ 3·10⁻⁶ rad); ELVIRA's normal when the search finds
 /// nothing better.
 pub fn lvira(block: &Block) -> [f64; 3] {
     let start = elvira(block);
