@@ -104,7 +104,7 @@ fn run(path: &str, restart: bool) -> Result<(), sluice::RunError> {
         dem.step_limits().rayleigh,
         dem.step_limits().contact
     );
-    say!("  output    {}", sim.output_dir().display());
+    say!("  files     {}", sim.output_dir().display());
     let n = dem.particles().len() as f64;
     let start = std::time::Instant::now();
     sim.run(|p| {
@@ -141,7 +141,7 @@ fn run_flow(scene: sluice::io::Scene, path: &str, restart: bool) -> Result<(), s
     for n in sim.notices() {
         say!("  note      {n}");
     }
-    say!("  output    {}", sim.output_dir().display());
+    say!("  files     {}", sim.output_dir().display());
     let cells = sim.model().flow().grid().cell_count() as f64;
     let steps0 = sim.model().flow().steps();
     let start = std::time::Instant::now();

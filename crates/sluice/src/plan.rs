@@ -89,6 +89,10 @@ pub struct Plan {
     pub patches: Vec<String>,
     /// End time (s).
     pub end_time: f64,
+    /// Output interval (s).
+    pub output_interval: f64,
+    /// Checkpoint interval (s), if the scene asks for checkpoints.
+    pub checkpoint_interval: Option<f64>,
     /// Estimated memory of the run (bytes).
     pub memory_bytes: f64,
 }
@@ -228,6 +232,8 @@ impl Plan {
             coupling,
             patches,
             end_time: scene.end_time,
+            output_interval: scene.output.interval,
+            checkpoint_interval: scene.output.checkpoint_interval,
             memory_bytes: memory,
         })
     }
@@ -317,6 +323,14 @@ impl fmt::Display for Plan {
             )?;
         }
         writeln!(f, "  end time  {} s", self.end_time)?;
+        match self.checkpoint_interval {
+            Some(c) => writeln!(
+                f,
+                "  output    every {} s, checkpoints every {c} s",
+                self.output_interval
+            )?,
+            None => writeln!(f, "  output    every {} s", self.output_interval)?,
+        }
         write!(
             f,
             "  memory    ≈ {:.1} MiB (estimate)",
