@@ -148,7 +148,17 @@ impl FlowSimulation {
                 "{origin}: a single-phase fluid run is not available in this release; give both `fluids.liquid` and `fluids.gas`"
             )));
         };
-        let notices = Vec::new();
+        let mut notices = Vec::new();
+        if matches!(scene.numerics.interface, InterfaceScheme::Algebraic { .. })
+            && scene.numerics.curvature == Curvature::HeightFunction
+            && scene.fluids.surface_tension > 0.0
+        {
+            // `interface/rising-bubble`: the algebraic γ spreads over about five cells,
+            // where few height columns are bounded.
+            notices.push(
+                "height functions on the algebraic interface: many interface cells fall back to their neighbours or CSF (Hysing's bubble at h = 1/80 is 2 % off); numerics.interface: Geometric is the sharp pairing".to_string(),
+            );
+        }
         let sigma = scene.fluids.surface_tension;
         let surface_tension = match (sigma > 0.0, scene.numerics.curvature) {
             (false, _) => None,
