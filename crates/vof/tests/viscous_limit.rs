@@ -44,9 +44,9 @@ fn uniform_fluid_gets_the_classical_bound() {
 /// advection (u_x does not vary along x), so each step is pure viscous diffusion, which
 /// must never raise the kinetic energy `Σ ρ_f u² V / 2`. At the step the flow reports
 /// the energy falls every step. The cell-wise bound `h²/(8 ν_max)` with
-/// ν_max = μ_l/ρ_l (0.44 s) is 131 times longer than the bound of the gas control
-/// volumes next to the glycerol, whose edge viscosity is half the glycerol's
-/// (3.3 ms): at the cell-wise step five steps multiply the energy.
+/// ν_max = μ_l/ρ_l (0.44 s) is 68 times longer than the reported one (6.5 ms), set by
+/// the gas control volumes next to the glycerol, whose edge viscosity is half the
+/// glycerol's: at the cell-wise step five steps multiply the energy.
 #[test]
 fn viscous_liquid_under_light_gas_decays_at_the_reported_step() {
     let n = 16;
