@@ -16,8 +16,8 @@ use sluice_io::output::{CsvSeries, FieldData, OutputError, VtkSeries};
 use sluice_io::scene::{Curvature, FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
 use sluice_mesh::{Axis, CellField, Grid, Vec3};
 use sluice_vof::{
-    AlgebraicParams, ContactAngles, CurvatureMethod, FlowError, FlowParams, Fluid, Forcing,
-    GeometricParams, Mixture, NormalMethod, PreconditionerKind, SolveError, SolveParams,
+    AlgebraicParams, ContactAngles, CurvatureMethod, DtLimit, FlowError, FlowParams, Fluid,
+    Forcing, GeometricParams, Mixture, NormalMethod, PreconditionerKind, SolveError, SolveParams,
     SurfaceTension, TimeStepControl, TwoPhaseModel,
 };
 use std::path::PathBuf;
@@ -54,8 +54,11 @@ pub struct FlowProgress {
     pub end_time: f64,
     /// Steps so far.
     pub steps: u64,
-    /// The last step (s).
+    /// The last step not shortened to meet an output time (s).
     pub dt: f64,
+    /// What set it: a limit's name (`"advective"`, `"viscous"`, `"interface"`,
+    /// `"capillary"`), `"max_dt"` or `"growth"` (at most ×1.2 a step).
+    pub limit: &'static str,
     /// Largest fluid speed (m/s).
     pub max_speed: f64,
     /// Relative change of the liquid volume since the start.
@@ -85,6 +88,19 @@ pub struct FlowSimulation {
     last_checkpoint: Option<f64>,
     /// The controller's last step when the run continues a checkpoint.
     resumed_dt: Option<Option<f64>>,
+    /// The last step not shortened to meet an output time, and what set it
+    /// ([`FlowProgress::limit`]).
+    last_free: (f64, &'static str),
+}
+
+/// The name of what set the step `dt`: the limit equal to it, else `"max_dt"` or the
+/// controller's growth bound.
+fn binding_limit(limits: &[DtLimit], dt: f64, max_dt: f64) -> &'static str {
+    limits
+        .iter()
+        .find(|l| l.dt == dt)
+        .map(|l| l.name)
+        .unwrap_or(if dt == max_dt { "max_dt" } else { "growth" })
 }
 
 /// The initial liquid fraction of every cell from the scene's liquid regions (their
@@ -326,6 +342,7 @@ impl FlowSimulation {
             checkpoint_every: scene_checkpoint,
             last_checkpoint: restored,
             resumed_dt,
+            last_free: (f64::NAN, "initial"),
         })
     }
 
@@ -380,12 +397,18 @@ impl FlowSimulation {
         loop {
             let target = (k as f64 * interval).min(end);
             while self.model.time() < target * (1.0 - 1e-12) {
-                let mut dt = self.control.next(&self.model.max_dt().all());
+                let limits = self.model.max_dt().all();
+                let max_dt = self.control.max_dt;
+                let mut dt = self.control.next(&limits);
                 if first {
                     self.control.max_dt = self.scene.numerics.max_dt;
                     first = false;
                 }
-                dt = dt.min(target - self.model.time());
+                if target - self.model.time() < dt {
+                    dt = target - self.model.time();
+                } else {
+                    self.last_free = (dt, binding_limit(&limits, dt, max_dt));
+                }
                 let info = self
                     .model
                     .step(dt, &Forcing::default())
@@ -405,7 +428,8 @@ impl FlowSimulation {
                 time: self.model.time(),
                 end_time: end,
                 steps: self.model.flow().steps(),
-                dt: self.last_dt,
+                dt: self.last_free.0,
+                limit: self.last_free.1,
                 max_speed,
                 volume_drift: (self.model.liquid_volume() - self.volume0) / self.volume0,
                 wall_s: start.elapsed().as_secs_f64(),
@@ -595,4 +619,30 @@ fn face_mean<L: sluice_mesh::Location>(
     let mut hi = c;
     hi[a.index()] += 1;
     0.5 * (f.get(c[0], c[1], c[2]) + f.get(hi[0], hi[1], hi[2]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_binding_limit_is_named() {
+        let limits = [
+            DtLimit {
+                name: "advective",
+                dt: 2e-3,
+            },
+            DtLimit {
+                name: "capillary",
+                dt: 1e-3,
+            },
+        ];
+        // TimeStepControl::next returns the smallest of the limits, max_dt and growth.
+        let mut c = TimeStepControl::new(5e-3, 1.2);
+        assert_eq!(binding_limit(&limits, c.next(&limits), 5e-3), "capillary");
+        let mut c = TimeStepControl::new(5e-4, 1.2);
+        assert_eq!(binding_limit(&limits, c.next(&limits), 5e-4), "max_dt");
+        let mut c = TimeStepControl::new(5e-3, 1.2).with_previous(Some(1e-4));
+        assert_eq!(binding_limit(&limits, c.next(&limits), 5e-3), "growth");
+    }
 }

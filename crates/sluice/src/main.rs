@@ -147,8 +147,8 @@ fn run_flow(scene: sluice::io::Scene, path: &str, restart: bool) -> Result<(), s
     let start = std::time::Instant::now();
     sim.run(|p| {
         say!(
-            "t = {:8.4} / {} s  steps {:7}  dt {:.2e} s  max speed {:.3e} m/s  liquid volume change {:+.1e}  wall {:7.1} s",
-            p.time, p.end_time, p.steps, p.dt, p.max_speed, p.volume_drift, p.wall_s
+            "t = {:8.4} / {} s  steps {:7}  dt {:.2e} s ({})  max speed {:.3e} m/s  liquid volume change {:+.1e}  wall {:7.1} s",
+            p.time, p.end_time, p.steps, p.dt, p.limit, p.max_speed, p.volume_drift, p.wall_s
         );
     })?;
     let wall = start.elapsed().as_secs_f64();
