@@ -317,35 +317,13 @@ impl<L: Location> Field<L> {
         }
     }
 
-    /// Deterministic parallel sum of `f([i, j, k], sample)` over interior samples:
-    /// summed per z-slab, then the slab sums in order, so the result does not depend on
-    /// the number of threads.
-    pub fn par_sum(&self, f: impl Fn([isize; 3], Real) -> Real + Sync) -> Real {
-        let (n, g, stride) = (self.n, self.g, self.stride);
-        let slabs: Vec<Real> = self
-            .data
-            .par_chunks(stride[2])
-            .enumerate()
-            .skip(g[2])
-            .take(n[2])
-            .map(|(c, chunk)| {
-                let k = c as isize - g[2] as isize;
-                let mut s = 0.0;
-                for j in 0..n[1] {
-                    let row = (j + g[1]) * stride[1] + g[0];
-                    for (i, &v) in chunk[row..row + n[0]].iter().enumerate() {
-                        s += f([i as isize, j as isize, k], v);
-                    }
-                }
-                s
-            })
-            .collect();
-        slabs.iter().sum()
-    }
-
-    /// Largest `f([i, j, k], sample)` over the interior samples, in parallel over
-    /// z-slabs (−∞ for an empty field; a NaN from `f` is skipped, as `f64::max` does).
-    pub fn par_max(&self, f: impl Fn([isize; 3], Real) -> Real + Sync) -> Real {
+    /// `fold` over the interior samples of each z-slab in parallel (each slab in
+    /// x-fastest order from `init`), the slab results in slab order.
+    fn par_slab_fold(
+        &self,
+        init: Real,
+        fold: impl Fn(Real, [isize; 3], Real) -> Real + Sync,
+    ) -> Vec<Real> {
         let (n, g, stride) = (self.n, self.g, self.stride);
         self.data
             .par_chunks(stride[2])
@@ -354,16 +332,33 @@ impl<L: Location> Field<L> {
             .take(n[2])
             .map(|(c, chunk)| {
                 let k = c as isize - g[2] as isize;
-                let mut m = Real::NEG_INFINITY;
+                let mut acc = init;
                 for j in 0..n[1] {
                     let row = (j + g[1]) * stride[1] + g[0];
                     for (i, &v) in chunk[row..row + n[0]].iter().enumerate() {
-                        m = m.max(f([i as isize, j as isize, k], v));
+                        acc = fold(acc, [i as isize, j as isize, k], v);
                     }
                 }
-                m
+                acc
             })
-            .reduce(|| Real::NEG_INFINITY, Real::max)
+            .collect()
+    }
+
+    /// Deterministic parallel sum of `f([i, j, k], sample)` over interior samples:
+    /// summed per z-slab, then the slab sums in order, so the result does not depend on
+    /// the number of threads.
+    pub fn par_sum(&self, f: impl Fn([isize; 3], Real) -> Real + Sync) -> Real {
+        self.par_slab_fold(0.0, |s, ijk, v| s + f(ijk, v))
+            .iter()
+            .sum()
+    }
+
+    /// Largest `f([i, j, k], sample)` over the interior samples, in parallel over
+    /// z-slabs (−∞ for an empty field; a NaN from `f` is skipped, as `f64::max` does).
+    pub fn par_max(&self, f: impl Fn([isize; 3], Real) -> Real + Sync) -> Real {
+        self.par_slab_fold(Real::NEG_INFINITY, |m, ijk, v| m.max(f(ijk, v)))
+            .into_iter()
+            .fold(Real::NEG_INFINITY, Real::max)
     }
 
     /// Sum of the interior samples (deterministic, see [`Field::par_sum`]).

@@ -53,3 +53,18 @@ fn operators_reductions_interpolation_and_overlaps_do_not_depend_on_thread_count
     }
     assert!(one.4.interior_sum() > 0.0);
 }
+
+/// `par_max` is the serial maximum, on any number of threads.
+#[test]
+fn parallel_maximum_is_the_serial_maximum() {
+    let grid = Grid::new([0.0; 3], [13, 5, 19], [0.1, 0.1, 0.1]).unwrap();
+    let f = CellField::from_fn(&grid, |p| (7.0 * p.x).sin() * (3.0 * p.z + p.y).cos());
+    let mut serial = f64::NEG_INFINITY;
+    f.for_each_interior(|[i, _, k], v| serial = serial.max(v * (1.0 + i as f64 * k as f64)));
+    for threads in [1, 2, 4] {
+        let m = in_pool(threads, || {
+            f.par_max(|[i, _, k], v| v * (1.0 + i as f64 * k as f64))
+        });
+        assert_eq!(m.to_bits(), serial.to_bits(), "{threads} threads");
+    }
+}

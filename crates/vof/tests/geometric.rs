@@ -812,17 +812,8 @@ fn bad_input_is_an_error() {
 /// projection's divergence residual (≈ 10⁻¹², as for the algebraic scheme).
 #[test]
 fn two_phase_model_runs_with_the_geometric_scheme() {
-    use sluice_vof::{FlowParams, Fluid, Forcing, Mixture, TimeStepControl, TwoPhaseModel};
-    let m = Mixture {
-        liquid: Fluid {
-            density: 1000.0,
-            viscosity: 1e-3,
-        },
-        gas: Fluid {
-            density: 1.0,
-            viscosity: 1.8e-5,
-        },
-    };
+    use sluice_vof::{FlowParams, Forcing, TimeStepControl, TwoPhaseModel};
+    let m = common::WATER_AIR;
     let grid = Grid::from_extent([0.0; 3], [0.1, 0.01, 0.1], [16, 1, 16]).unwrap();
     let gamma = CellField::from_fn(&grid, |x| if x.z < 0.05 + 0.02 * x.x { 1.0 } else { 0.0 });
     let params = FlowParams {

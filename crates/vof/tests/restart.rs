@@ -2,10 +2,13 @@
 //! column with surface tension, 2 × 40 steps uninterrupted against 40 steps, a
 //! restore into a fresh model and 40 more.
 
+mod common;
+
+use common::WATER_AIR;
 use sluice_mesh::{Boundaries, CellField, Grid, PatchKind, Side};
 use sluice_vof::{
-    AlgebraicParams, CurvatureMethod, FlowParams, Fluid, Forcing, GeometricParams, Mixture,
-    NormalMethod, SurfaceTension, TimeStepControl, TwoPhaseModel,
+    AlgebraicParams, CurvatureMethod, FlowParams, Forcing, GeometricParams, NormalMethod,
+    SurfaceTension, TimeStepControl, TwoPhaseModel,
 };
 
 #[derive(Clone, Copy, Debug)]
@@ -23,16 +26,7 @@ fn model(scheme: Scheme) -> TwoPhaseModel {
         backflow_liquid_fraction: 0.0,
     };
     let b = Boundaries::new(&g, d, Vec::new()).unwrap();
-    let mixture = Mixture {
-        liquid: Fluid {
-            density: 1000.0,
-            viscosity: 1e-3,
-        },
-        gas: Fluid {
-            density: 1.0,
-            viscosity: 1.8e-5,
-        },
-    };
+    let mixture = WATER_AIR;
     let params = FlowParams {
         gravity: [0.0, 0.0, -9.81],
         ..FlowParams::default()

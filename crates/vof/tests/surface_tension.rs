@@ -2,6 +2,8 @@
 //! (exact curvature: at rest to the solver tolerance; CSF curvature: the Laplace jump),
 //! σ = 0 unchanged, and the capillary limit.
 
+mod common;
+
 use std::f64::consts::PI;
 
 use sluice_mesh::{Boundaries, CellField, Grid};
@@ -454,16 +456,7 @@ fn zero_surface_tension_changes_nothing() {
     let run = |set: bool| {
         let (_, g, _) = drop_model(CurvatureMethod::default(), 16);
         let gamma = CellField::from_fn(&g, |x| if x.z < 0.3 + 0.1 * x.x { 1.0 } else { 0.0 });
-        let mix = Mixture {
-            liquid: Fluid {
-                density: 1000.0,
-                viscosity: 1e-3,
-            },
-            gas: Fluid {
-                density: 1.0,
-                viscosity: 1.8e-5,
-            },
-        };
+        let mix = common::WATER_AIR;
         let params = FlowParams {
             gravity: [0.0, 0.0, -9.81],
             ..FlowParams::default()
@@ -498,16 +491,7 @@ fn zero_surface_tension_changes_nothing() {
 /// `Δt = sqrt((ρ_l + ρ_g) h³ / (4πσ))` (Brackbill et al. 1992).
 #[test]
 fn capillary_limit_formula() {
-    let mix = Mixture {
-        liquid: Fluid {
-            density: 1000.0,
-            viscosity: 1e-3,
-        },
-        gas: Fluid {
-            density: 1.0,
-            viscosity: 1.8e-5,
-        },
-    };
+    let mix = common::WATER_AIR;
     let (h, sigma) = (1e-3, 0.072);
     let dt = capillary_dt(&mix, sigma, h);
     assert!((dt - (1001.0 * 1e-9 / (4.0 * PI * 0.072)).sqrt()).abs() < 1e-15);

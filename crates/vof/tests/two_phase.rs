@@ -1,21 +1,13 @@
 //! Two-phase flow: hydrostatic balance at a density ratio of 1000, and a coarse dam
 //! break (front advances, volume conserved).
 
+mod common;
+
+use common::WATER_AIR;
 use sluice_mesh::{Axis, Boundaries, CellField, Grid, PatchKind, Side};
 use sluice_vof::{
     AlgebraicParams, FlowParams, Fluid, Forcing, Mixture, SolveParams, TimeStepControl,
     TwoPhaseModel,
-};
-
-const WATER_AIR: Mixture = Mixture {
-    liquid: Fluid {
-        density: 1000.0,
-        viscosity: 1e-3,
-    },
-    gas: Fluid {
-        density: 1.0,
-        viscosity: 1.8e-5,
-    },
 };
 
 fn params() -> FlowParams {

@@ -1,9 +1,22 @@
-//! Set-ups shared by the interface tests: a disc of liquid and a discretely
-//! divergence-free face flux, on a 2-D grid in the x–z plane with square cells.
+//! Set-ups shared by the interface tests: water and air, a disc of liquid and a
+//! discretely divergence-free face flux, on a 2-D grid in the x–z plane with square cells.
 // Each test binary uses a subset of these.
 #![allow(dead_code)]
 
 use sluice_mesh::{Axis, CellField, Grid, StaggeredVector, Vec3};
+use sluice_vof::{Fluid, Mixture};
+
+/// Water (1000 kg/m³, 1 mPa s) and air (1 kg/m³, 18 µPa s): density ratio 1000.
+pub const WATER_AIR: Mixture = Mixture {
+    liquid: Fluid {
+        density: 1000.0,
+        viscosity: 1e-3,
+    },
+    gas: Fluid {
+        density: 1.0,
+        viscosity: 1.8e-5,
+    },
+};
 
 /// The cell-averaged indicator of the disc of radius `r` about `centre` (x, z), by 8 × 8
 /// sub-samples a cell.
