@@ -161,6 +161,11 @@ impl HeightCurvature {
         }
     }
 
+    /// The liquid fraction of the last [`HeightCurvature::compute`], ghosts filled.
+    pub fn liquid_fraction(&self) -> &CellField {
+        &self.gamma
+    }
+
     /// The curvature `κ` (m⁻¹) of the liquid fraction `gamma` (interior samples read;
     /// ghosts are filled here with the liquid-fraction rule of `boundaries` at `time`):
     /// heights in interface cells, other axes then CSF where they are not defined, and

@@ -233,31 +233,35 @@ impl SurfaceForce {
         boundaries: &Boundaries,
         time: f64,
     ) -> Result<&StaggeredVector, FlowError> {
-        self.gamma.copy_from(gamma)?;
-        fill_ghosts(&mut self.gamma, boundaries, time, liquid_fraction_bc)?;
-        match self.params.curvature {
-            CurvatureMethod::Csf { smoothing_passes } => {
+        // γ with its ghosts filled: the height functions keep their own copy, which the
+        // force then reads; the other methods use this one's.
+        let filled: &CellField = if self.params.curvature == CurvatureMethod::HeightFunction {
+            let angles = &self.params.contact_angles;
+            let hf = self.heights.get_or_insert_with(|| {
+                HeightCurvature::with_contact_angles(gamma.grid(), angles.clone())
+            });
+            let k = hf.compute(gamma, boundaries, time)?;
+            self.kappa.copy_from(k)?;
+            hf.liquid_fraction()
+        } else {
+            self.gamma.copy_from(gamma)?;
+            fill_ghosts(&mut self.gamma, boundaries, time, liquid_fraction_bc)?;
+            if let CurvatureMethod::Csf { smoothing_passes } = self.params.curvature {
                 let k = self
                     .csf
                     .compute(&self.gamma, boundaries, time, smoothing_passes)?;
                 self.kappa.copy_from(k)?;
+            } else if let CurvatureMethod::Prescribed(k) = self.params.curvature {
+                self.kappa.fill(k);
             }
-            CurvatureMethod::Prescribed(k) => self.kappa.fill(k),
-            CurvatureMethod::HeightFunction => {
-                let angles = &self.params.contact_angles;
-                let hf = self.heights.get_or_insert_with(|| {
-                    HeightCurvature::with_contact_angles(gamma.grid(), angles.clone())
-                });
-                let k = hf.compute(&self.gamma, boundaries, time)?;
-                self.kappa.copy_from(k)?;
-            }
-        }
+            &self.gamma
+        };
         fill_ghosts(&mut self.kappa, boundaries, time, zero_gradient)?;
         let sigma = self.params.coefficient;
         let only = self.params.curvature == CurvatureMethod::HeightFunction;
-        force_axis(&self.gamma, &self.kappa, sigma, only, &mut self.force.x);
-        force_axis(&self.gamma, &self.kappa, sigma, only, &mut self.force.y);
-        force_axis(&self.gamma, &self.kappa, sigma, only, &mut self.force.z);
+        force_axis(filled, &self.kappa, sigma, only, &mut self.force.x);
+        force_axis(filled, &self.kappa, sigma, only, &mut self.force.y);
+        force_axis(filled, &self.kappa, sigma, only, &mut self.force.z);
         Ok(&self.force)
     }
 
