@@ -181,9 +181,16 @@ impl Checkpoint {
         b
     }
 
-    /// Writes the checkpoint to `path`, atomically (a temporary file renamed over it).
+    /// Writes the checkpoint to `path`, atomically (a temporary file renamed over it),
+    /// creating its directory if needed.
     pub fn write(&self, path: impl AsRef<Path>) -> Result<(), CheckpointError> {
         let path = path.as_ref();
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(|source| OutputError::Io {
+                path: dir.to_path_buf(),
+                source,
+            })?;
+        }
         let bytes = self.encode();
         write_atomic(path, |w| {
             w.write_all(&bytes).map_err(|source| OutputError::Io {

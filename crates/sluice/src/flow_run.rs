@@ -450,24 +450,12 @@ impl FlowSimulation {
             previous_dt: self.control.previous(),
             volume0: self.volume0,
         };
-        let failed = |source: CheckpointError| RunError::Checkpoint {
-            path: path.clone(),
-            source,
-        };
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| {
-                failed(
-                    OutputError::Io {
-                        path: dir.to_path_buf(),
-                        source: e,
-                    }
-                    .into(),
-                )
-            })?;
-        }
         flow_checkpoint(&self.model.state(), meta)
             .write(&path)
-            .map_err(failed)?;
+            .map_err(|source| RunError::Checkpoint {
+                path: path.clone(),
+                source,
+            })?;
         self.last_checkpoint = Some(self.model.time());
         Ok(())
     }
