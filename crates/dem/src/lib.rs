@@ -32,6 +32,7 @@ pub mod integrate;
 pub mod material;
 pub mod measure;
 pub mod neighbour;
+mod pair_pass;
 pub mod particles;
 mod remap;
 pub mod state_io;

@@ -17,7 +17,8 @@
 
 use crate::contact::{ContactInput, ContactLaw};
 use crate::integrate::{MIN_LEN, first_non_finite, kick_check, kick_drift};
-use crate::neighbour::{ChunkSprings, NeighbourList, ROWS};
+use crate::neighbour::{NeighbourList, ROWS};
+use crate::pair_pass::{FarShare, PairPass, Window};
 use crate::particles::{ParticleSpec, Particles};
 use crate::timestep::{StepLimits, SubCycling, TimeStepPolicy, hertz_contact_time, rayleigh_time};
 use crate::walls::{Wall, WallLists};
@@ -65,16 +66,6 @@ impl Default for WorldParams {
             time_step: TimeStepPolicy::default(),
         }
     }
-}
-
-/// The share of a contact that goes to a partner outside its owner's window (see
-/// [`World`]'s force pass): the force on the *owner* (subtracted from the partner's) and
-/// the torque on the partner.
-#[derive(Clone, Copy, Debug, Default)]
-struct FarShare {
-    partner: u32,
-    force: Vec3,
-    torque: Vec3,
 }
 
 /// A DEM simulation.
@@ -819,134 +810,5 @@ impl World {
             + self.far.capacity() * std::mem::size_of::<Vec<FarShare>>()
             + self.ids_at_build.as_ref().map_or(0, |v| v.capacity() * 8)
             + self.wall_disp_at_build.capacity() * std::mem::size_of::<Vec3>()
-    }
-}
-
-/// One chunk's share of the pair pass: its rows, and mutable views of the force and
-/// torque of its window (rows `start..`), its springs and its far buffer.
-struct Window<'a> {
-    chunk: usize,
-    start: usize,
-    force: &'a mut [Vec3],
-    torque: &'a mut [Vec3],
-    springs: &'a mut ChunkSprings,
-    far: &'a mut Vec<FarShare>,
-}
-
-/// The read-only inputs of the pair pass.
-struct PairPass<'a> {
-    law: ContactLaw,
-    mats: &'a MaterialTable,
-    offsets: &'a [u32],
-    partner: &'a [u32],
-    pos: &'a [Vec3],
-    vel: &'a [Vec3],
-    om: &'a [Vec3],
-    rad: &'a [f64],
-    mass: &'a [f64],
-    inr: &'a [f64],
-    mat: &'a [u32],
-    h: f64,
-}
-
-impl PairPass<'_> {
-    /// The pairs owned by one chunk's rows, in entry order.
-    fn chunk(&self, w: Window<'_>) {
-        let Window {
-            chunk,
-            start,
-            force,
-            torque,
-            springs,
-            far,
-        } = w;
-        let (pos, vel, om, rad, mass, inr, mat) = (
-            self.pos, self.vel, self.om, self.rad, self.mass, self.inr, self.mat,
-        );
-        let n = pos.len();
-        let rolling = self.law.rolling != crate::RollingModel::None;
-        let rows = chunk * ROWS..((chunk + 1) * ROWS).min(n);
-        let base = self.offsets[rows.start] as usize;
-        let end = start + force.len();
-        far.clear();
-        let ChunkSprings {
-            in_contact,
-            springs,
-        } = springs;
-        for i in rows {
-            let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
-            let (pi, ri) = (pos[i], rad[i]);
-            for e in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-                let j = self.partner[e] as usize;
-                let k = e - base;
-                let (word, bit) = (k / 64, 1u64 << (k % 64));
-                let had = in_contact[word] & bit != 0;
-                let d = pi - pos[j];
-                let rs = ri + rad[j];
-                let dist2 = d.norm_squared();
-                if dist2 >= rs * rs {
-                    if had {
-                        springs.pop_front();
-                        in_contact[word] &= !bit;
-                    }
-                    continue;
-                }
-                let mut hist = if had {
-                    springs.pop_front().unwrap_or_else(Vec3::zeros)
-                } else {
-                    Vec3::zeros()
-                };
-                let dist = dist2.sqrt();
-                let nrm = if dist > 0.0 { d / dist } else { Vec3::z() };
-                let delta = rs - dist;
-                let (li, lj) = (ri - 0.5 * delta, rad[j] - 0.5 * delta);
-                let vc = (vel[i] - om[i].cross(&nrm) * li) - (vel[j] + om[j].cross(&nrm) * lj);
-                let input = ContactInput {
-                    normal: nrm,
-                    overlap: delta,
-                    relative_velocity: vc,
-                    relative_omega: om[i] - om[j],
-                    r_star: ri * rad[j] / rs,
-                    m_star: mass[i] * mass[j] / (mass[i] + mass[j]),
-                    // Read by the rolling model only (saves a division per contact).
-                    i_star: if rolling {
-                        inr[i] * inr[j] / (inr[i] + inr[j])
-                    } else {
-                        0.0
-                    },
-                    dt: self.h,
-                };
-                let o = self.law.evaluate(
-                    self.mats.pair(mat[i] as usize, mat[j] as usize),
-                    &input,
-                    &mut hist,
-                );
-                if springs.len() == springs.capacity() {
-                    // Grow by 1/8, not 2×: the queue is kept between steps.
-                    springs.reserve_exact(springs.len() / 8 + 16);
-                }
-                springs.push_back(hist);
-                in_contact[word] |= bit;
-                let arm = nrm.cross(&o.tangential_force);
-                fs += o.force;
-                ts += -arm * li + o.rolling_torque;
-                let torque_j = -arm * lj - o.rolling_torque;
-                if (start..end).contains(&j) {
-                    force[j - start] -= o.force;
-                    torque[j - start] += torque_j;
-                } else {
-                    if far.len() == far.capacity() {
-                        far.reserve_exact(far.len() / 8 + 16);
-                    }
-                    far.push(FarShare {
-                        partner: j as u32,
-                        force: o.force,
-                        torque: torque_j,
-                    });
-                }
-            }
-            force[i - start] += fs;
-            torque[i - start] += ts;
-        }
     }
 }

@@ -6,6 +6,7 @@
 //! Each sub-model is picked from a keyword once; the kernels take every input explicitly
 //! and hold no state (the tangential spring is passed in and out).
 
+pub(crate) mod block;
 pub mod damping;
 pub mod law;
 pub mod normal;
