@@ -52,7 +52,7 @@ pub(crate) fn kick_drift(
         .enumerate()
         .with_min_len(MIN_LEN)
         .map(|(i, (((v, w), x), (f, t)))| {
-            *v += ((*f + fe[i]) / m[i] + gravity) * hh;
+            *v += ((*f + fe[i]) * (1.0 / m[i]) + gravity) * hh;
             *w += (*t + te[i]) * (hh / inertia[i]);
             *x += *v * h;
             *f = Vec3::zeros();
@@ -86,7 +86,7 @@ pub(crate) fn kick_check(p: &mut Particles, gravity: Vec3, hh: f64) -> bool {
         .enumerate()
         .with_min_len(MIN_LEN)
         .map(|(i, (v, w))| {
-            *v += ((f[i] + fe[i]) / m[i] + gravity) * hh;
+            *v += ((f[i] + fe[i]) * (1.0 / m[i]) + gravity) * hh;
             *w += (t[i] + te[i]) * (hh / inertia[i]);
             bad(&x[i]) || bad(v) || bad(w)
         })

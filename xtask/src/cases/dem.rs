@@ -391,11 +391,12 @@ fn pour_and_settle(n: usize, l: f64, seed: u64) -> Result<[f64; 7], String> {
     let dt = w.step_limits().stable;
     e(w.set_time_step(dt, SubCycling::Refuse))?;
     // 3e-15 J a particle: an r.m.s. speed of 1.7e-5 m/s for a 2.5 mm glass bead. The
-    // bed does not come fully to rest: after 400,000 steps (4 s) its kinetic energy is
-    // 2.6e-15 J with this kernel, 2.3e-14 J with one that differs by round-off only and
-    // 1.7e-14 J with tangential damping (c_t = 0.93 c_n, LIGGGHTS's default), so the
-    // criterion sits at the edge of what the pour reaches; the bound is on the
-    // largest speed (measured 1.5e-4 to 6.8e-4 m/s in those runs).
+    // bed does not come fully to rest: after 400,000 steps (4 s) of the quick pour its
+    // kinetic energy was 2.6e-15 J with one kernel, 2.3e-14 J and 3.3e-14 J with kernels
+    // that differ from it by round-off only, and 1.7e-14 J with tangential damping
+    // (c_t = 0.93 c_n, LIGGGHTS's default). The threshold therefore only ends the run
+    // early when it can; the case gates on the bound on the largest speed
+    // (1.2e-4 to 6.8e-4 m/s in those runs).
     let rep = e(settle(&mut w, 3e-15, 200, 400_000))?;
     let p = w.particles();
     let v_max = p.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max);
@@ -437,13 +438,15 @@ fn packing(mode: Mode) -> Result<Outcome, String> {
                 "at rest: every speed below 1e-3 m/s",
             )
             .upper(1e-3),
-            Metric::new(
+            // The settling run's own stopping rule, reported but not gated: the issue's
+            // at-rest criterion is the largest speed above, and whether the energy ends a
+            // little above or below 3e-15 J depends on round-off (see pour_and_settle).
+            Metric::info(
                 "settled",
                 settled,
                 "1",
-                "kinetic energy per particle below 3e-15 J within 400,000 steps",
-            )
-            .lower(1.0),
+                "1 when the kinetic energy per particle fell below 3e-15 J within 400,000 steps",
+            ),
             Metric::info(
                 "kinetic-energy-per-particle",
                 ke,

@@ -3,12 +3,14 @@
 //! roots and divisions as vector instructions and the lanes' long dependency chains
 //! overlap.
 //!
-//! The operations are those of [`ContactLaw::evaluate`] for Hertz (F_n = (4/3) E* √R*
-//! δ^{3/2}), the Tsuji dashpot c_n = α √(m* k_n) δ^{1/4} (Tsuji, Tanaka & Ishida 1992),
-//! Mindlin k_t = 8 G* √(R* δ) with the spring rotated into the contact plane and capped at
-//! μ F_n (Mindlin & Deresiewicz 1953), in the same order: every lane gives bitwise the
-//! result of the scalar law (a test). On x86-64 the block runs in a copy compiled for
-//! AVX2 when the processor has it; without fused multiply–adds both copies round alike.
+//! The law is that of [`ContactLaw::evaluate`] for Hertz (F_n = (4/3) E* √R* δ^{3/2}),
+//! the Tsuji dashpot c_n = α √(m* k_n) δ^{1/4} (Tsuji, Tanaka & Ishida 1992) and Mindlin
+//! k_t = 8 G* √(R* δ) with the spring rotated into the contact plane and capped at μ F_n
+//! (Mindlin & Deresiewicz 1953), rearranged to need 6 square roots and 5 divisions a
+//! contact instead of 7 and 10 (√δ shared, reciprocals): each lane agrees with the scalar
+//! law to round-off (a test). On x86-64 the block runs in a copy compiled for AVX2 when
+//! the processor has it; without fused multiply–adds both copies round alike, so results
+//! do not depend on the processor.
 
 use super::{ContactLaw, DampingModel, NormalModel, RollingModel, TangentialModel};
 use crate::PairProperties;
@@ -153,9 +155,10 @@ fn dot(a: &[Lanes; 3], b: &[Lanes; 3]) -> Lanes {
 fn lanes(b: &mut Block, ratio: f64, dt: f64) {
     let rs = map(|l| b.ri[l] + b.rj[l]);
     let dist = map(|l| b.dist2[l].sqrt());
+    let inv_dist = map(|l| 1.0 / dist[l]);
     let n = map3(|c, l| {
         if dist[l] > 0.0 {
-            b.d[c][l] / dist[l]
+            b.d[c][l] * inv_dist[l]
         } else if c == 2 {
             1.0
         } else {
@@ -168,26 +171,24 @@ fn lanes(b: &mut Block, ratio: f64, dt: f64) {
     let ci = cross(&b.wi, &n);
     let cj = cross(&b.wj, &n);
     let vc = map3(|c, l| (b.vi[c][l] - ci[c][l] * li[l]) - (b.vj[c][l] + cj[c][l] * lj[l]));
-    let r_star = map(|l| b.ri[l] * b.rj[l] / rs[l]);
-    let m_star = map(|l| b.mi[l] * b.mj[l] / (b.mi[l] + b.mj[l]));
-    // Normal: Hertz with the Tsuji dashpot, clipped at zero.
-    let k = map(|l| 4.0 / 3.0 * b.e_star[l] * r_star[l].sqrt());
-    let sd = map(|l| delta[l].sqrt());
-    let f_e = map(|l| {
-        if delta[l] <= 0.0 {
-            0.0
-        } else {
-            k[l] * delta[l] * sd[l]
-        }
-    });
-    let sk = map(|l| (m_star[l] * k[l]).sqrt());
-    let q = map(|l| delta[l].max(0.0).sqrt().sqrt());
-    let c_n = map(|l| b.alpha[l] * sk[l] * q[l]);
+    // R* = r_i r_j / (r_i + r_j) and m* = m_i m_j / (m_i + m_j) from one division.
+    let ms = map(|l| b.mi[l] + b.mj[l]);
+    let inv = map(|l| 1.0 / (rs[l] * ms[l]));
+    let r_star = map(|l| b.ri[l] * b.rj[l] * ms[l] * inv[l]);
+    let m_star = map(|l| b.mi[l] * b.mj[l] * rs[l] * inv[l]);
+    // Normal: Hertz k_n = (4/3) E* √R*, F_e = k_n δ √δ, the Tsuji dashpot
+    // c_n = α √(m* k_n √δ) = α √(m* k_n) δ^{1/4}; the total clipped at zero.
+    let sr = map(|l| r_star[l].sqrt());
+    let k = map(|l| 4.0 / 3.0 * b.e_star[l] * sr[l]);
+    let sd = map(|l| delta[l].max(0.0).sqrt());
+    let f_e = map(|l| k[l] * delta[l].max(0.0) * sd[l]);
+    let c_n = map(|l| b.alpha[l] * (m_star[l] * k[l] * sd[l]).sqrt());
     let vn = dot(&vc, &n);
     let f_n = map(|l| (f_e[l] - c_n[l] * vn[l]).max(0.0));
-    // Tangential: Mindlin spring rotated into the contact plane, Coulomb cap.
+    // Tangential: Mindlin k_t = 8 G* √R* √δ, spring rotated into the contact plane
+    // (length kept), Coulomb cap.
     let v_t = map3(|c, l| vc[c][l] - n[c][l] * vn[l]);
-    let k_t = map(|l| 8.0 * b.g_star[l] * (r_star[l] * delta[l]).sqrt());
+    let k_t = map(|l| 8.0 * b.g_star[l] * sr[l] * sd[l]);
     let c_t = map(|l| ratio * c_n[l]);
     let len2 = dot(&b.hist, &b.hist);
     let along = dot(&b.hist, &n);
@@ -195,32 +196,36 @@ fn lanes(b: &mut Block, ratio: f64, dt: f64) {
     let r2 = dot(&rot, &rot);
     let s = map(|l| (len2[l] / r2[l]).sqrt());
     let h = map3(|c, l| {
-        let h1 = if len2[l] > 0.0 {
-            if r2[l] > 0.0 {
-                rot[c][l] * s[l]
-            } else {
-                rot[c][l]
-            }
+        let h1 = if len2[l] > 0.0 && r2[l] > 0.0 {
+            rot[c][l] * s[l]
         } else {
-            b.hist[c][l]
+            rot[c][l]
         };
         h1 + v_t[c][l] * dt
     });
     let f0 = map3(|c, l| -(h[c][l] * k_t[l]) - v_t[c][l] * c_t[l]);
     let f_max = map(|l| b.mu[l] * f_n[l]);
     let f2 = dot(&f0, &f0);
+    let slide = map(|l| {
+        if f2[l] > f_max[l] * f_max[l] {
+            1.0
+        } else {
+            0.0
+        }
+    });
     let cap = map(|l| f_max[l] / f2[l].sqrt());
     let f = map3(|c, l| {
-        if f2[l] > f_max[l] * f_max[l] {
+        if slide[l] > 0.0 {
             f0[c][l] * cap[l]
         } else {
             f0[c][l]
         }
     });
-    let slid = map3(|c, l| -(f[c][l] + v_t[c][l] * c_t[l]) / k_t[l]);
+    // Sliding: the spring that gives the capped force, −(F_t + c_t v_t)/k_t.
+    let inv_kt = map(|l| if k_t[l] > 0.0 { -1.0 / k_t[l] } else { 0.0 });
     b.hist = map3(|c, l| {
-        if f2[l] > f_max[l] * f_max[l] {
-            if k_t[l] > 0.0 { slid[c][l] } else { 0.0 }
+        if slide[l] > 0.0 {
+            (f[c][l] + v_t[c][l] * c_t[l]) * inv_kt[l]
         } else {
             h[c][l]
         }
@@ -237,10 +242,11 @@ mod tests {
     use crate::{ContactInput, Material, MaterialTable, Vec3};
     use rand::{Rng, SeedableRng};
 
-    /// Every lane equals the scalar law bit for bit, sticking and sliding, with and
-    /// without an old spring, on both copies of the block.
+    /// Every lane agrees with the scalar law to round-off (1e-12 of the vector's size),
+    /// sticking and sliding, with and without an old spring, and both copies of the
+    /// block agree bit for bit.
     #[test]
-    fn lanes_match_the_scalar_law_bitwise() {
+    fn lanes_match_the_scalar_law() {
         let law = ContactLaw {
             tangential: TangentialModel::Mindlin { damping_ratio: 0.3 },
             ..ContactLaw::hertz_mindlin()
@@ -326,22 +332,24 @@ mod tests {
             let mut b2 = b;
             evaluate(&mut b, ratio, dt);
             lanes(&mut b2, ratio, dt);
+            let close = |got: Vec3, want: Vec3, what: &str, l: usize| {
+                let tol = 1e-12 * want.norm() + 1e-300;
+                assert!(
+                    (got - want).norm() <= tol,
+                    "{what}, lane {l}: {got:?} against {want:?}"
+                );
+            };
+            let get = |v: &[[f64; LANES]; 3], l: usize| Vec3::new(v[0][l], v[1][l], v[2][l]);
             for (l, (f, ti, tj, h)) in want.iter().enumerate() {
-                for blk in [&b, &b2] {
-                    for c in 0..3 {
-                        assert_eq!(blk.force[c][l].to_bits(), f[c].to_bits(), "force, lane {l}");
-                        assert_eq!(
-                            blk.torque_i[c][l].to_bits(),
-                            ti[c].to_bits(),
-                            "torque i, lane {l}"
-                        );
-                        assert_eq!(
-                            blk.torque_j[c][l].to_bits(),
-                            tj[c].to_bits(),
-                            "torque j, lane {l}"
-                        );
-                        assert_eq!(blk.hist[c][l].to_bits(), h[c].to_bits(), "spring, lane {l}");
-                    }
+                close(get(&b.force, l), *f, "force", l);
+                close(get(&b.torque_i, l), *ti, "torque i", l);
+                close(get(&b.torque_j, l), *tj, "torque j", l);
+                close(get(&b.hist, l), *h, "spring", l);
+                for c in 0..3 {
+                    assert_eq!(b.force[c][l].to_bits(), b2.force[c][l].to_bits());
+                    assert_eq!(b.torque_i[c][l].to_bits(), b2.torque_i[c][l].to_bits());
+                    assert_eq!(b.torque_j[c][l].to_bits(), b2.torque_j[c][l].to_bits());
+                    assert_eq!(b.hist[c][l].to_bits(), b2.hist[c][l].to_bits());
                 }
             }
         }
