@@ -42,6 +42,7 @@ pub(crate) fn kick_drift(
 ) -> (f64, bool) {
     let hh = 0.5 * h;
     let (fe, m, te, inertia) = (&p.ext_force, &p.mass, &p.ext_torque, &p.inertia);
+    let ext = p.external;
     let use_ref = reference.len() == p.position.len();
     let bad = |v: &Vec3| !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite());
     p.velocity
@@ -52,8 +53,13 @@ pub(crate) fn kick_drift(
         .enumerate()
         .with_min_len(MIN_LEN)
         .map(|(i, (((v, w), x), (f, t)))| {
-            *v += ((*f + fe[i]) * (1.0 / m[i]) + gravity) * hh;
-            *w += (*t + te[i]) * (hh / inertia[i]);
+            let (fi, ti) = if ext {
+                (*f + fe[i], *t + te[i])
+            } else {
+                (*f, *t)
+            };
+            *v += (fi * (1.0 / m[i]) + gravity) * hh;
+            *w += ti * (hh / inertia[i]);
             *x += *v * h;
             *f = Vec3::zeros();
             *t = Vec3::zeros();
@@ -67,18 +73,19 @@ pub(crate) fn kick_drift(
         .reduce(|| (0.0, false), |a, b| (a.0.max(b.0), a.1 || b.1))
 }
 
-/// The second half kick, v ← v + (h/2) a, ω ← ω + (h/2) α; returns whether any position,
-/// velocity or angular velocity is non-finite.
+/// The second half kick, v ← v + (h/2) a, ω ← ω + (h/2) α; returns whether any velocity
+/// or angular velocity is non-finite (the positions, unchanged since the drift, were
+/// checked there).
 pub(crate) fn kick_check(p: &mut Particles, gravity: Vec3, hh: f64) -> bool {
-    let (f, fe, m, t, te, inertia, x) = (
+    let (f, fe, m, t, te, inertia) = (
         &p.force,
         &p.ext_force,
         &p.mass,
         &p.torque,
         &p.ext_torque,
         &p.inertia,
-        &p.position,
     );
+    let ext = p.external;
     let bad = |v: &Vec3| !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite());
     p.velocity
         .par_iter_mut()
@@ -86,9 +93,14 @@ pub(crate) fn kick_check(p: &mut Particles, gravity: Vec3, hh: f64) -> bool {
         .enumerate()
         .with_min_len(MIN_LEN)
         .map(|(i, (v, w))| {
-            *v += ((f[i] + fe[i]) * (1.0 / m[i]) + gravity) * hh;
-            *w += (t[i] + te[i]) * (hh / inertia[i]);
-            bad(&x[i]) || bad(v) || bad(w)
+            let (fi, ti) = if ext {
+                (f[i] + fe[i], t[i] + te[i])
+            } else {
+                (f[i], t[i])
+            };
+            *v += (fi * (1.0 / m[i]) + gravity) * hh;
+            *w += ti * (hh / inertia[i]);
+            bad(v) || bad(w)
         })
         .reduce(|| false, |a, b| a || b)
 }

@@ -53,6 +53,9 @@ pub struct Particles {
     pub(crate) torque: Vec<Vec3>,
     pub(crate) ext_force: Vec<Vec3>,
     pub(crate) ext_torque: Vec<Vec3>,
+    /// Whether the external force or torque was ever handed out for writing: until then
+    /// both are zero and the kicks skip reading them.
+    pub(crate) external: bool,
     /// index of each id, `u32::MAX` once removed.
     index_of_id: Vec<u32>,
 }
@@ -219,6 +222,7 @@ impl Particles {
     }
     /// External forces, mutable (N): what a fluid coupling sets.
     pub fn external_forces_mut(&mut self) -> &mut [Vec3] {
+        self.external = true;
         &mut self.ext_force
     }
     /// External torques (N m).
@@ -227,6 +231,7 @@ impl Particles {
     }
     /// External torques, mutable (N m).
     pub fn external_torques_mut(&mut self) -> &mut [Vec3] {
+        self.external = true;
         &mut self.ext_torque
     }
 
