@@ -73,6 +73,57 @@ pub(crate) fn kick_drift(
         .reduce(|| (0.0, false), |a, b| (a.0.max(b.0), a.1 || b.1))
 }
 
+/// The closing half kick of one sub-step and the opening half kick and drift of the
+/// next, in one pass (the forces are those of the first sub-step's end): v ← v + (h/2) a,
+/// then as [`kick_drift`]. Returns whether a velocity or angular velocity was non-finite
+/// after the closing kick, and [`kick_drift`]'s displacement and check.
+pub(crate) fn kick_kick_drift(
+    p: &mut Particles,
+    reference: &[[f32; 3]],
+    gravity: Vec3,
+    h: f64,
+) -> (bool, f64, bool) {
+    let hh = 0.5 * h;
+    let (fe, m, te, inertia) = (&p.ext_force, &p.mass, &p.ext_torque, &p.inertia);
+    let ext = p.external;
+    let use_ref = reference.len() == p.position.len();
+    let bad = |v: &Vec3| !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite());
+    p.velocity
+        .par_iter_mut()
+        .zip(p.omega.par_iter_mut())
+        .zip(p.position.par_iter_mut())
+        .zip(p.force.par_iter_mut().zip(p.torque.par_iter_mut()))
+        .enumerate()
+        .with_min_len(MIN_LEN)
+        .map(|(i, (((v, w), x), (f, t)))| {
+            let (fi, ti) = if ext {
+                (*f + fe[i], *t + te[i])
+            } else {
+                (*f, *t)
+            };
+            let dv = (fi * (1.0 / m[i]) + gravity) * hh;
+            let dw = ti * (hh / inertia[i]);
+            *v += dv;
+            *w += dw;
+            let closed_bad = bad(v) || bad(w);
+            *v += dv;
+            *w += dw;
+            *x += *v * h;
+            *f = Vec3::zeros();
+            *t = Vec3::zeros();
+            let d2 = if use_ref {
+                displacement2(x, &reference[i])
+            } else {
+                0.0
+            };
+            (closed_bad, d2, bad(x) || bad(v) || bad(w))
+        })
+        .reduce(
+            || (false, 0.0, false),
+            |a, b| (a.0 || b.0, a.1.max(b.1), a.2 || b.2),
+        )
+}
+
 /// The second half kick, v ← v + (h/2) a, ω ← ω + (h/2) α; returns whether any velocity
 /// or angular velocity is non-finite (the positions, unchanged since the drift, were
 /// checked there).

@@ -16,7 +16,7 @@
 //! sub-steps when [`SubCycling::Allow`] is given; external forces are held over sub-steps.
 
 use crate::contact::{ContactInput, ContactLaw};
-use crate::integrate::{MIN_LEN, first_non_finite, kick_check, kick_drift};
+use crate::integrate::{MIN_LEN, first_non_finite, kick_check, kick_drift, kick_kick_drift};
 use crate::neighbour::{NeighbourList, ROWS};
 use crate::pair_pass::{FarShare, PairPass, Window};
 use crate::particles::{ParticleSpec, Particles};
@@ -380,6 +380,16 @@ impl World {
 
     /// Advances by one step ([`World::time_step`]), in [`World::substeps`] sub-steps.
     pub fn step(&mut self) -> Result<(), DemError> {
+        self.run(1)
+    }
+
+    /// Runs `n` steps.
+    ///
+    /// Between two sub-steps the closing half kick of the one and the opening half kick
+    /// and drift of the next are made in one pass over the particles: the same
+    /// operations in the same order (both kicks use the same forces), so the result is
+    /// bitwise that of `n` calls of [`World::step`], with one pass less per sub-step.
+    pub fn run(&mut self, n: usize) -> Result<(), DemError> {
         if self.dt <= 0.0 {
             return Err(DemError::InvalidParameter {
                 name: "time step",
@@ -387,29 +397,35 @@ impl World {
                 reason: "call set_time_step first",
             });
         }
+        if n == 0 {
+            return Ok(());
+        }
         if self.needs_init {
             self.plan_substeps()?;
             self.initialize()?;
         }
         let h = self.dt / self.substeps as f64;
-        for _ in 0..self.substeps {
-            self.substep(h)?;
+        let total = n * self.substeps;
+        for k in 0..total {
+            self.substep(h, k > 0, k + 1 == total)?;
         }
         Ok(())
     }
 
-    /// Runs `n` steps.
-    pub fn run(&mut self, n: usize) -> Result<(), DemError> {
-        for _ in 0..n {
-            self.step()?;
-        }
-        Ok(())
-    }
-
-    fn substep(&mut self, h: f64) -> Result<(), DemError> {
+    /// One sub-step of size `h`. With `fused`, the previous sub-step left its closing
+    /// half kick to this one; with `close`, this one makes its own.
+    fn substep(&mut self, h: f64, fused: bool, close: bool) -> Result<(), DemError> {
         let g = self.params.gravity;
         let (reference, margin) = self.nlist.reference();
-        let (d2, bad) = kick_drift(&mut self.particles, reference, g, h);
+        let (d2, bad) = if fused {
+            let (closed_bad, d2, bad) = kick_kick_drift(&mut self.particles, reference, g, h);
+            if closed_bad {
+                self.non_finite()?;
+            }
+            (d2, bad)
+        } else {
+            kick_drift(&mut self.particles, reference, g, h)
+        };
         let moved = if reference.len() == self.particles.len() && self.nlist.builds() > 0 {
             d2.sqrt() + margin
         } else {
@@ -427,7 +443,7 @@ impl World {
             self.rebuild();
         }
         self.compute_forces(h);
-        if kick_check(&mut self.particles, g, 0.5 * h) {
+        if close && kick_check(&mut self.particles, g, 0.5 * h) {
             self.non_finite()?;
         }
         Ok(())

@@ -238,3 +238,29 @@ fn wide_flat_bed_with_far_partners_is_thread_independent() {
     };
     assert_eq!(run(1), run(2));
 }
+
+#[test]
+fn run_fuses_kicks_without_changing_a_bit() {
+    // `run(n)` makes the closing kick of one step and the opening kick of the next in
+    // one pass; the result must be that of n separate steps, bit for bit (velocities
+    // too: they are synchronised again at the end of `run`).
+    let mut a = bed(5, 2, 0.3);
+    let mut b = bed(5, 2, 0.3);
+    a.run(700).unwrap();
+    for _ in 0..700 {
+        b.step().unwrap();
+    }
+    assert!(a.contact_count() > 10);
+    let bits = |w: &World| -> Vec<u64> {
+        let p = w.particles();
+        p.positions()
+            .iter()
+            .chain(p.velocities())
+            .chain(p.angular_velocities())
+            .flat_map(|v| [v.x, v.y, v.z])
+            .map(f64::to_bits)
+            .collect()
+    };
+    assert_eq!(bits(&a), bits(&b));
+    assert_eq!(a.time().to_bits(), b.time().to_bits());
+}
