@@ -28,7 +28,7 @@ pub fn benches() -> Vec<BenchCase> {
         },
         BenchCase {
             name: "dem/liggghts",
-            description: "the spout bed in LIGGGHTS (Hertz, tangential history, same step and steps), 1 core, when installed",
+            description: "the spout bed in LIGGGHTS (Hertz, tangential history, same step and steps), 1 core, when installed; best of 3 rounds alternating with sluice (quick: 1)",
             run: liggghts_bench,
         },
     ]
@@ -243,15 +243,20 @@ fn liggghts_bench(quick: bool) -> BenchResult {
         eprintln!("    LIGGGHTS runs serially: measured in the 1-thread pass only");
         return Ok(Vec::new());
     }
-    let steps = if quick { 200 } else { 2000 };
-    // sluice on one thread, same bed, step and number of steps.
-    let mut w = bed_world(6e10, 20)?;
-    let dt = w.time_step();
-    let n = w.particles().len();
-    let t0 = Instant::now();
-    e(w.run(steps))?;
-    let sluice = (n * steps) as f64 / t0.elapsed().as_secs_f64();
-    let lig = run_liggghts(&exe, dt, steps)?;
+    let (steps, rounds) = if quick { (200, 1) } else { (2000, 3) };
+    // sluice on one thread, same bed, step and number of steps, alternating with
+    // LIGGGHTS; each keeps its fastest round (the machines are shared: the fastest run is
+    // the least disturbed one, and alternating exposes both to the same disturbances).
+    let (mut sluice, mut lig, mut n) = (0.0f64, 0.0f64, 0);
+    for _ in 0..rounds {
+        let mut w = bed_world(6e10, 20)?;
+        let dt = w.time_step();
+        n = w.particles().len();
+        let t0 = Instant::now();
+        e(w.run(steps))?;
+        sluice = sluice.max((n * steps) as f64 / t0.elapsed().as_secs_f64());
+        lig = lig.max(run_liggghts(&exe, dt, steps)?);
+    }
     Ok(vec![
         Figure {
             name: "liggghts bed-24500 E6e10".into(),
