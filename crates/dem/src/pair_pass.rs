@@ -134,11 +134,7 @@ impl PairPass<'_> {
             let g1 = (g0 + GROUP_ROWS).min(rows.end);
             let entries = (self.offsets[g1] - self.offsets[g0]) as usize;
             lanes.clear(entries);
-            let mut cursor = 0;
-            for (r, i) in (g0..g1).enumerate() {
-                cursor = self.filter(i, base, in_contact, cursor, &mut lanes);
-                row_end[r] = lanes.len;
-            }
+            let cursor = self.filter(g0..g1, base, in_contact, &mut lanes, &mut row_end);
             for l in 0..lanes.len {
                 self.gather(&mut lanes, l, springs, damped);
             }
@@ -193,33 +189,49 @@ impl PairPass<'_> {
         }
     }
 
-    /// The filter of row `i`: marks which entries touch and lists the contacts with the
-    /// queue index of their old springs, counted from `cursor` (returned advanced past
-    /// the springs of the row).
+    /// The filter of the group's `rows`: marks which entries touch and lists the contacts
+    /// with the queue index of their old springs; `row_end[r]` is the lane count after
+    /// row r. Returns the number of old springs the rows held. The contact bits of the
+    /// current 64-entry word are kept in a register, so consecutive entries do not wait
+    /// on one another through memory.
     #[inline(always)]
     fn filter(
         &self,
-        i: usize,
+        rows: std::ops::Range<usize>,
         base: usize,
         in_contact: &mut [u64],
-        mut cursor: usize,
         lanes: &mut Lanes,
+        row_end: &mut [usize; GROUP_ROWS],
     ) -> usize {
-        let (pi, ri) = (self.pos[i], self.rad[i]);
-        for e in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-            let j = self.partner[e];
-            let k = e - base;
-            let (word, shift) = (k / 64, k % 64);
-            let had = (in_contact[word] >> shift) & 1;
-            let rs = ri + self.rad[j as usize];
-            let hit = (pi - self.pos[j as usize]).norm_squared() < rs * rs;
-            in_contact[word] = (in_contact[word] & !(1 << shift)) | ((hit as u64) << shift);
-            let l = lanes.len;
-            lanes.owner[l] = i as u32;
-            lanes.partner[l] = j;
-            lanes.spring[l] = if had != 0 { cursor as u32 } else { NO_SPRING };
-            lanes.len += hit as usize;
-            cursor += had as usize;
+        let mut cursor = 0;
+        let first = self.offsets[rows.start] as usize - base;
+        let (mut word, mut bits) = (first / 64, in_contact.get(first / 64).copied().unwrap_or(0));
+        for (r, i) in rows.enumerate() {
+            let (pi, ri) = (self.pos[i], self.rad[i]);
+            for e in self.offsets[i] as usize..self.offsets[i + 1] as usize {
+                let j = self.partner[e];
+                let k = e - base;
+                if k / 64 != word {
+                    in_contact[word] = bits;
+                    word = k / 64;
+                    bits = in_contact[word];
+                }
+                let shift = k % 64;
+                let had = (bits >> shift) & 1;
+                let rs = ri + self.rad[j as usize];
+                let hit = (pi - self.pos[j as usize]).norm_squared() < rs * rs;
+                bits = (bits & !(1 << shift)) | ((hit as u64) << shift);
+                let l = lanes.len;
+                lanes.owner[l] = i as u32;
+                lanes.partner[l] = j;
+                lanes.spring[l] = if had != 0 { cursor as u32 } else { NO_SPRING };
+                lanes.len += hit as usize;
+                cursor += had as usize;
+            }
+            row_end[r] = lanes.len;
+        }
+        if let Some(w) = in_contact.get_mut(word) {
+            *w = bits;
         }
         cursor
     }
