@@ -695,7 +695,7 @@ pub(crate) fn dam_break_setup(g: &Grid) -> Result<(Boundaries, Mixture, FlowPara
     };
     let params = FlowParams {
         gravity: [0.0, 0.0, -9.81],
-        cfl: 0.3,
+        cfl: DAM_CFL,
         ..FlowParams::default()
     };
     Ok((b, mixture, params))
@@ -721,13 +721,27 @@ pub(crate) fn run_dam_break(
     t_end: f64,
     scheme: Scheme,
 ) -> Result<DamRun, String> {
+    run_dam_break_at(cells_per_a, t_end, scheme, DAM_CFL)
+}
+
+/// The advective Courant number of the dam-break runs.
+pub(crate) const DAM_CFL: f64 = 0.3;
+
+/// [`run_dam_break`] at advective Courant number `cfl`.
+pub(crate) fn run_dam_break_at(
+    cells_per_a: usize,
+    t_end: f64,
+    scheme: Scheme,
+    cfl: f64,
+) -> Result<DamRun, String> {
     let a = DAM_A;
     let h = a / cells_per_a as f64;
     let (nx, nz) = (8 * cells_per_a, (2.5 * cells_per_a as f64).round() as usize);
     let g = Grid::from_extent([0.0; 3], [nx as f64 * h, 0.01, nz as f64 * h], [nx, 1, nz])
         .map_err(|e| e.to_string())?;
     let gamma = CellField::from_fn(&g, |x| if x.x < a && x.z < 2.0 * a { 1.0 } else { 0.0 });
-    let (b, mixture, params) = dam_break_setup(&g)?;
+    let (b, mixture, mut params) = dam_break_setup(&g)?;
+    params.cfl = cfl;
     let mut m = match scheme {
         Scheme::Algebraic => {
             TwoPhaseModel::algebraic(&g, b, mixture, params, AlgebraicParams::default(), &gamma)

@@ -13,6 +13,7 @@ use sluice_vof::{AlgebraicParams, Forcing, TimeStepControl, TwoPhaseModel};
 
 use super::fluid::{
     Scheme, dam_break_setup, front_speed, martin_moyce_front, mean_deviation, run_dam_break,
+    run_dam_break_at,
 };
 use super::interfoam;
 use crate::bench::{BenchCase, BenchResult, Figure};
@@ -32,7 +33,7 @@ pub fn benches() -> Vec<BenchCase> {
         },
         BenchCase {
             name: "fluid/interfoam",
-            description: "the 2-D dam break in OpenFOAM v1912 interFoam (damBreak tutorial settings) beside sluice, 1 core, when installed: speed, time to solution, front error",
+            description: "the 2-D dam break in OpenFOAM v1912 interFoam (damBreak tutorial settings) beside sluice, 1 core, when installed: speed, time to solution (sluice also at the tutorial's Courant number 1), front error",
             run: interfoam_bench,
         },
     ]
@@ -179,6 +180,13 @@ fn interfoam_bench(quick: bool) -> BenchResult {
         if let (Some(a), Some(b)) = (cpu0, crate::bench::thread_cpu_seconds()) {
             plic.seconds = b - a;
         }
+        // sluice at the tutorial's Courant number (maxCo 1; the interface keeps its own
+        // limit 0.5 and Δt ≤ 1 ms): the time to solution a user would compare.
+        let cpu0 = crate::bench::thread_cpu_seconds();
+        let mut co1 = run_dam_break_at(c, t_end, Scheme::Algebraic, 1.0)?;
+        if let (Some(a), Some(b)) = (cpu0, crate::bench::thread_cpu_seconds()) {
+            co1.seconds = b - a;
+        }
         if foam.cells != ours.cells {
             return Err(format!(
                 "a/{c}: interFoam mesh has {} cells, sluice {}",
@@ -190,16 +198,19 @@ fn interfoam_bench(quick: bool) -> BenchResult {
         let ours_speed = ours.cells as f64 * ours.steps as f64 / ours.seconds;
         let dz = |front: &[(f64, f64)]| mean_deviation(front, &reference, 0.175, 3.0);
         eprintln!(
-            "    a/{c}: interFoam {} steps {:.2} s, sluice {} steps {:.2} s (PLIC {:.2} s); mean |ΔZ| (shifted) interFoam {:.3} (at Co 0.3: {:.3}), sluice {:.3} (PLIC {:.3})",
+            "    a/{c}: interFoam {} steps {:.2} s, sluice {} steps {:.2} s (PLIC {:.2} s, Co 1 {} steps {:.2} s); mean |ΔZ| (shifted) interFoam {:.3} (at Co 0.3: {:.3}), sluice {:.3} (PLIC {:.3}, Co 1 {:.3})",
             foam.steps,
             foam.seconds,
             ours.steps,
             ours.seconds,
             plic.seconds,
+            co1.steps,
+            co1.seconds,
             dz(&foam.front),
             dz(&foam_small.front),
             dz(&ours.front),
-            dz(&plic.front)
+            dz(&plic.front),
+            dz(&co1.front)
         );
         let fig = |name: String, value: f64, unit: &'static str| Figure {
             name,
@@ -227,6 +238,16 @@ fn interfoam_bench(quick: bool) -> BenchResult {
                 format!("interfoam/sluice time to T=3 a/{c}"),
                 foam.seconds / ours.seconds,
                 "ratio",
+            ),
+            fig(
+                format!("interfoam/sluice-Co1 time to T=3 a/{c}"),
+                foam.seconds / co1.seconds,
+                "ratio",
+            ),
+            fig(
+                format!("sluice Co 1 front mean |dZ| shifted a/{c}"),
+                dz(&co1.front),
+                "mean |dZ|",
             ),
             fig(
                 format!("interfoam front mean |dZ| shifted a/{c}"),
