@@ -274,7 +274,13 @@ impl FlowSimulation {
             let c = Checkpoint::read(&path).map_err(failed)?;
             let (state, meta) =
                 read_flow_checkpoint(&c, &grid, model.scheme().name()).map_err(failed)?;
-            model.restore(&state).map_err(setup)?;
+            // A well-formed file whose state the model refuses (γ outside [0, 1], a
+            // non-finite velocity): the checkpoint is at fault, not the scene.
+            model.restore(&state).map_err(|e| {
+                failed(CheckpointError::Record(format!(
+                    "the state it holds is refused: {e}"
+                )))
+            })?;
             volume0 = meta.volume0;
             resumed_dt = Some(meta.previous_dt);
         }

@@ -129,6 +129,25 @@ fn a_missing_or_mismatched_checkpoint_is_refused_with_its_path() {
         .expect("torn")
         .to_string();
     assert!(msg.contains("checksum") || msg.contains("torn"), "{msg}");
+    // A well-formed checkpoint whose liquid fraction is out of bounds: refused with the
+    // checkpoint's path, not as a failure of the run at t = 0.
+    std::fs::write(&ckpt, &bytes).unwrap();
+    let mut c = sluice::io::checkpoint::Checkpoint::read(&ckpt).unwrap();
+    let n = 24 * 12;
+    let mut gamma = c.array("liquid_fraction", n).unwrap().to_vec();
+    gamma[5] = 1.5;
+    c.set_array("liquid_fraction", gamma);
+    c.write(&ckpt).unwrap();
+    let err = FlowSimulation::restart(dam(&dir, 0.04, 24), "scene.ron")
+        .err()
+        .expect("gamma out of bounds");
+    let msg = err.to_string();
+    assert!(
+        matches!(err, RunError::Checkpoint { .. })
+            && msg.contains("checkpoint/flow.ckpt")
+            && msg.contains("liquid fraction"),
+        "{msg}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
