@@ -192,11 +192,23 @@ pub fn capillary_dt(mixture: &Mixture, coefficient: f64, h: f64) -> f64 {
 #[derive(Debug, Clone)]
 pub struct SurfaceForce {
     params: SurfaceTension,
-    csf: CsfCurvature,
-    heights: Option<HeightCurvature>,
-    gamma: CellField,
+    work: Work,
     kappa: CellField,
     force: StaggeredVector,
+}
+
+/// The work fields of the curvature method: the height functions keep their own
+/// ghost-filled copy of γ; CSF and a prescribed curvature use one here (and CSF its
+/// smoothing fields). Only the method's own are allocated.
+// One per force: the variants' sizes (a few hundred bytes of handles) do not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone)]
+enum Work {
+    Heights(HeightCurvature),
+    Cells {
+        csf: Option<CsfCurvature>,
+        gamma: CellField,
+    },
 }
 
 fn zero_gradient(_: &PatchKind, _: Side, _: f64) -> Bc {
@@ -207,13 +219,23 @@ impl SurfaceForce {
     /// Work fields for `grid`; errors as [`SurfaceTension::validate`].
     pub fn new(grid: &Grid, params: SurfaceTension) -> Result<SurfaceForce, FlowError> {
         params.validate()?;
-        let heights = (params.curvature == CurvatureMethod::HeightFunction)
-            .then(|| HeightCurvature::with_contact_angles(grid, params.contact_angles.clone()));
+        let work = match params.curvature {
+            CurvatureMethod::HeightFunction => Work::Heights(HeightCurvature::with_contact_angles(
+                grid,
+                params.contact_angles.clone(),
+            )),
+            CurvatureMethod::Csf { .. } => Work::Cells {
+                csf: Some(CsfCurvature::new(grid)),
+                gamma: CellField::zeros(grid),
+            },
+            CurvatureMethod::Prescribed(_) => Work::Cells {
+                csf: None,
+                gamma: CellField::zeros(grid),
+            },
+        };
         Ok(SurfaceForce {
             params,
-            csf: CsfCurvature::new(grid),
-            heights,
-            gamma: CellField::zeros(grid),
+            work,
             kappa: CellField::zeros(grid),
             force: StaggeredVector::zeros(grid),
         })
@@ -234,27 +256,26 @@ impl SurfaceForce {
         time: f64,
     ) -> Result<&StaggeredVector, FlowError> {
         // γ with its ghosts filled: the height functions keep their own copy, which the
-        // force then reads; the other methods use this one's.
-        let filled: &CellField = if self.params.curvature == CurvatureMethod::HeightFunction {
-            let angles = &self.params.contact_angles;
-            let hf = self.heights.get_or_insert_with(|| {
-                HeightCurvature::with_contact_angles(gamma.grid(), angles.clone())
-            });
-            let k = hf.compute(gamma, boundaries, time)?;
-            self.kappa.copy_from(k)?;
-            hf.liquid_fraction()
-        } else {
-            self.gamma.copy_from(gamma)?;
-            fill_ghosts(&mut self.gamma, boundaries, time, liquid_fraction_bc)?;
-            if let CurvatureMethod::Csf { smoothing_passes } = self.params.curvature {
-                let k = self
-                    .csf
-                    .compute(&self.gamma, boundaries, time, smoothing_passes)?;
+        // force then reads; the other methods use the one in `Work::Cells`.
+        let filled: &CellField = match &mut self.work {
+            Work::Heights(hf) => {
+                let k = hf.compute(gamma, boundaries, time)?;
                 self.kappa.copy_from(k)?;
-            } else if let CurvatureMethod::Prescribed(k) = self.params.curvature {
-                self.kappa.fill(k);
+                hf.liquid_fraction()
             }
-            &self.gamma
+            Work::Cells { csf, gamma: g } => {
+                g.copy_from(gamma)?;
+                fill_ghosts(g, boundaries, time, liquid_fraction_bc)?;
+                match (self.params.curvature, csf) {
+                    (CurvatureMethod::Csf { smoothing_passes }, Some(csf)) => {
+                        let k = csf.compute(g, boundaries, time, smoothing_passes)?;
+                        self.kappa.copy_from(k)?;
+                    }
+                    (CurvatureMethod::Prescribed(k), _) => self.kappa.fill(k),
+                    _ => {}
+                }
+                g
+            }
         };
         fill_ghosts(&mut self.kappa, boundaries, time, zero_gradient)?;
         let sigma = self.params.coefficient;
@@ -274,7 +295,10 @@ impl SurfaceForce {
     /// How the height-function curvature of the last [`SurfaceForce::compute`] was
     /// obtained (`None` for the other methods).
     pub fn height_stats(&self) -> Option<HeightStats> {
-        self.heights.as_ref().map(HeightCurvature::stats)
+        match &self.work {
+            Work::Heights(hf) => Some(hf.stats()),
+            Work::Cells { .. } => None,
+        }
     }
 
     /// The face force of the last [`SurfaceForce::compute`] (N m⁻³).
