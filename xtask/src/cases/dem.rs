@@ -351,7 +351,7 @@ fn energy(mode: Mode) -> Result<Outcome, String> {
 /// overlap under the bed's weight stays small (about 2e-3 d at the floor here).
 /// Restitution 0.5 (to settle in reasonable time) and friction μ = 0.3 (glass with some
 /// roughness; μ = 0 would pack towards 0.64, μ → ∞ towards 0.55).
-fn pour_and_settle(n: usize, l: f64, seed: u64) -> Result<[f64; 7], String> {
+fn pour_and_settle(n: usize, l: f64, seed: u64, max_steps: usize) -> Result<[f64; 7], String> {
     use rand::{Rng, SeedableRng};
     use sluice_dem::insert::{Region, SizeDistribution, Target, add_placed, insert_random, settle};
     const D: f64 = 2.5e-3;
@@ -397,7 +397,7 @@ fn pour_and_settle(n: usize, l: f64, seed: u64) -> Result<[f64; 7], String> {
     // (c_t = 0.93 c_n, LIGGGHTS's default). The threshold therefore only ends the run
     // early when it can; the case gates on the bound on the largest speed
     // (1.2e-4 to 6.8e-4 m/s in those runs).
-    let rep = e(settle(&mut w, 3e-15, 200, 400_000))?;
+    let rep = e(settle(&mut w, 3e-15, 200, max_steps))?;
     let p = w.particles();
     let v_max = p.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max);
     let top = p.positions().iter().map(|x| x.z).fold(0.0, f64::max);
@@ -422,8 +422,15 @@ fn packing(mode: Mode) -> Result<Outcome, String> {
         Mode::Quick => (2000, 10.0 * D),
         Mode::Full => (10_000, 20.0 * D),
     };
+    // Quick: the energy of the 2,000-bead pour levels off near 4e-14 J by 150,000 steps
+    // (largest speed 2.9e-4 m/s; 1.3e-4 at 250,000, 1.9e-4 at 400,000), so 200,000 steps
+    // decide the at-rest test with a margin of about 5 and save a minute of CI.
+    let max_steps = match mode {
+        Mode::Quick => 200_000,
+        Mode::Full => 400_000,
+    };
     let t0 = std::time::Instant::now();
-    let [phi, v_max, steps, settled, dt, top, ke] = pour_and_settle(n, l, 1)?;
+    let [phi, v_max, steps, settled, dt, top, ke] = pour_and_settle(n, l, 1, max_steps)?;
     let wall_s = t0.elapsed().as_secs_f64();
     let src = "random packings of equal frictional spheres: 0.58 (loose) to 0.64 (close), Scott & Kilgour 1969; Silbert et al. 2002; Song, Wang & Makse 2008";
     Ok(Outcome {
@@ -445,7 +452,7 @@ fn packing(mode: Mode) -> Result<Outcome, String> {
                 "settled",
                 settled,
                 "1",
-                "1 when the kinetic energy per particle fell below 3e-15 J within 400,000 steps",
+                "1 when the kinetic energy per particle fell below 3e-15 J within 400,000 steps (quick: 200,000)",
             ),
             Metric::info(
                 "kinetic-energy-per-particle",
