@@ -30,58 +30,19 @@ pub(crate) fn first_non_finite(p: &Particles) -> Option<(usize, &'static str)> {
 }
 
 /// The first half kick and the drift in one pass, which also zeroes the contact force and
-/// torque for the coming force pass: v ← v + (h/2) a, ω ← ω + (h/2) α, x ← x + h v.
-/// Returns the largest squared displacement from `reference` (0 when its length differs)
-/// and whether any position, velocity or angular velocity is non-finite. The arithmetic
-/// is the kick's then the drift's, in that order.
+/// torque for the coming force pass: v ← v + (h/2) a, ω ← ω + (h/2) α, x ← x + h v. With
+/// `closing`, the previous sub-step's closing half kick (same forces, so the same
+/// increment) is made first, in the same pass. Returns whether a velocity or angular
+/// velocity was non-finite after the closing kick (false without one), the largest
+/// squared displacement from `reference` (0 when its length differs) and whether any
+/// position, velocity or angular velocity is non-finite at the end. The arithmetic is
+/// the kicks' then the drift's, in that order.
 pub(crate) fn kick_drift(
     p: &mut Particles,
     reference: &[[f32; 3]],
     gravity: Vec3,
     h: f64,
-) -> (f64, bool) {
-    let hh = 0.5 * h;
-    let (fe, m, te, inertia) = (&p.ext_force, &p.mass, &p.ext_torque, &p.inertia);
-    let ext = p.external;
-    let use_ref = reference.len() == p.position.len();
-    let bad = |v: &Vec3| !(v.x.is_finite() && v.y.is_finite() && v.z.is_finite());
-    p.velocity
-        .par_iter_mut()
-        .zip(p.omega.par_iter_mut())
-        .zip(p.position.par_iter_mut())
-        .zip(p.force.par_iter_mut().zip(p.torque.par_iter_mut()))
-        .enumerate()
-        .with_min_len(MIN_LEN)
-        .map(|(i, (((v, w), x), (f, t)))| {
-            let (fi, ti) = if ext {
-                (*f + fe[i], *t + te[i])
-            } else {
-                (*f, *t)
-            };
-            *v += (fi * (1.0 / m[i]) + gravity) * hh;
-            *w += ti * (hh / inertia[i]);
-            *x += *v * h;
-            *f = Vec3::zeros();
-            *t = Vec3::zeros();
-            let d2 = if use_ref {
-                displacement2(x, &reference[i])
-            } else {
-                0.0
-            };
-            (d2, bad(x) || bad(v) || bad(w))
-        })
-        .reduce(|| (0.0, false), |a, b| (a.0.max(b.0), a.1 || b.1))
-}
-
-/// The closing half kick of one sub-step and the opening half kick and drift of the
-/// next, in one pass (the forces are those of the first sub-step's end): v ← v + (h/2) a,
-/// then as [`kick_drift`]. Returns whether a velocity or angular velocity was non-finite
-/// after the closing kick, and [`kick_drift`]'s displacement and check.
-pub(crate) fn kick_kick_drift(
-    p: &mut Particles,
-    reference: &[[f32; 3]],
-    gravity: Vec3,
-    h: f64,
+    closing: bool,
 ) -> (bool, f64, bool) {
     let hh = 0.5 * h;
     let (fe, m, te, inertia) = (&p.ext_force, &p.mass, &p.ext_torque, &p.inertia);
@@ -103,9 +64,12 @@ pub(crate) fn kick_kick_drift(
             };
             let dv = (fi * (1.0 / m[i]) + gravity) * hh;
             let dw = ti * (hh / inertia[i]);
-            *v += dv;
-            *w += dw;
-            let closed_bad = bad(v) || bad(w);
+            let mut closed_bad = false;
+            if closing {
+                *v += dv;
+                *w += dw;
+                closed_bad = bad(v) || bad(w);
+            }
             *v += dv;
             *w += dw;
             *x += *v * h;

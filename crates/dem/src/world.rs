@@ -16,7 +16,7 @@
 //! sub-steps when [`SubCycling::Allow`] is given; external forces are held over sub-steps.
 
 use crate::contact::{ContactInput, ContactLaw};
-use crate::integrate::{MIN_LEN, first_non_finite, kick_check, kick_drift, kick_kick_drift};
+use crate::integrate::{MIN_LEN, first_non_finite, kick_check, kick_drift};
 use crate::neighbour::{NeighbourList, ROWS};
 use crate::pair_pass::{FarShare, PairPass, Window};
 use crate::particles::{ParticleSpec, Particles};
@@ -417,15 +417,10 @@ impl World {
     fn substep(&mut self, h: f64, fused: bool, close: bool) -> Result<(), DemError> {
         let g = self.params.gravity;
         let (reference, margin) = self.nlist.reference();
-        let (d2, bad) = if fused {
-            let (closed_bad, d2, bad) = kick_kick_drift(&mut self.particles, reference, g, h);
-            if closed_bad {
-                self.non_finite()?;
-            }
-            (d2, bad)
-        } else {
-            kick_drift(&mut self.particles, reference, g, h)
-        };
+        let (closed_bad, d2, bad) = kick_drift(&mut self.particles, reference, g, h, fused);
+        if closed_bad {
+            self.non_finite()?;
+        }
         let moved = if reference.len() == self.particles.len() && self.nlist.builds() > 0 {
             d2.sqrt() + margin
         } else {
