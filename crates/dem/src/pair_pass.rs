@@ -3,16 +3,17 @@
 //! threads give bitwise the same sums).
 //!
 //! A chunk is walked in groups of [`GROUP_ROWS`] rows, each in three sweeps:
-//! 1. *search*: every listed pair is tested for contact; the old springs come off the
-//!    chunk's queue (those of pairs that separated are dropped) and each contact is
-//!    gathered into a [`Block`] lane (positions, velocities, radii, masses, pair
-//!    properties, spring);
-//! 2. *law*: the blocks are evaluated, [`LANES`] contacts at a time, by the vector form
-//!    of the law ([`crate::contact::block`]) or, for laws without one, lane by lane by
+//! 1. *filter* (branch-free): every listed pair is tested for contact, its contact bit
+//!    updated, and the touching pairs listed with the queue index of their old springs;
+//! 2. *gather* and *law*: each contact is copied into a [`Block`] lane (positions,
+//!    velocities, radii, masses, pair properties, old spring), and the blocks are
+//!    evaluated, [`LANES`] contacts at a time, by the vector form of the law
+//!    ([`crate::contact::block`]) or, for laws without one, lane by lane by
 //!    [`ContactLaw::evaluate`]; the lanes do not depend on one another, so the processor
 //!    overlaps them instead of discarding their work at each mispredicted contact test;
 //! 3. *sum*: in entry order, the owner's shares are summed, the partner's are added (or
-//!    queued in the far buffer) and the new springs are queued.
+//!    queued in the far buffer) and the new springs are queued; then the group's old
+//!    springs (those of pairs that separated included) leave the front of the queue.
 //!
 //! Every sum is formed with the same operations in the same order as a single sweep
 //! would form it, so the grouping changes no bit of the result.
