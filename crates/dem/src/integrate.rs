@@ -75,7 +75,11 @@ pub(crate) fn kick_drift(
         .par_chunks_mut(MIN_LEN)
         .zip(omega.par_chunks_mut(MIN_LEN))
         .zip(position.par_chunks_mut(MIN_LEN))
-        .zip(force.par_chunks_mut(MIN_LEN).zip(torque.par_chunks_mut(MIN_LEN)))
+        .zip(
+            force
+                .par_chunks_mut(MIN_LEN)
+                .zip(torque.par_chunks_mut(MIN_LEN)),
+        )
         .enumerate()
         .map(|(c, (((v, w), x), (f, t)))| {
             let a = c * MIN_LEN;

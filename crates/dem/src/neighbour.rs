@@ -1,18 +1,30 @@
-//! Cell-linked list with a Verlet skin (Verlet 1967; Allen & Tildesley 1987, §5.3).
+//! Cell-linked list with a Verlet skin (Verlet 1967; Allen & Tildesley 1987, §5.3), and
+//! inside it a contact list with a thinner skin.
 //!
 //! Pairs (i, j) with |x_i − x_j| < R_i + R_j + s are listed once, owned by the particle of
 //! lower id, in compressed rows by owner index. The cell size is at least
 //! 2 R_max + s (m), so the 27 cells around a particle hold all its partners for any size
 //! ratio. The list stays valid while no particle has moved more than s/2 since the build.
-//! The tangential spring of each pair *in contact* is stored by chunk of `ROWS` owner rows
-//! (a bit per listed pair says which entries hold one, the springs follow in entry order),
-//! so a listed pair that does not touch costs no spring. Springs are carried across
-//! rebuilds (and across re-sorts of the particle storage) by matching ids, so they never
-//! depend on storage order. The cell grid exists only during a build; the reference
-//! positions of the skin test are kept in f32 with a bound on their rounding.
+//!
+//! The force pass walks the *contact list* instead: the Verlet pairs whose gap was below
+//! a thinner skin s_c ≤ s at its build, a subset in the same order, rebuilt from the
+//! Verlet list (no grid) once some particle has moved more than s_c/2 since. In a dense,
+//! slow bed it holds little more than the contacts (1.1–1.3 a contact for the spout bed)
+//! where the Verlet list holds two entries a contact, so the pass tests and gathers
+//! about half as many pairs. The Verlet list's own test bounds each particle's
+//! displacement since the Verlet build by the sum of the largest displacements of the
+//! contact epochs (triangle inequality), so one reference position a particle serves
+//! both. This is a two-level Verlet list in the sense of the multiple-time-step neighbour
+//! lists of molecular dynamics (e.g. Yao, Wang & Cheng 2004, Comput. Phys. Commun. 161:27).
+//!
+//! Each contact-list entry holds its tangential spring, zero while the pair does not
+//! touch. Springs are carried across rebuilds (and across re-sorts of the particle
+//! storage) by matching ids, so they never depend on storage order. The cell grid exists
+//! only during a build; the reference positions of the skin tests are kept in f32 with a
+//! bound on their rounding.
 
 use crate::Vec3;
-use crate::remap::{OldRows, set_bits};
+use crate::remap::OldRows;
 use rayon::prelude::*;
 
 /// A uniform grid of cells over the bounding box of the particles, filled by counting sort.
@@ -110,65 +122,76 @@ impl CellGrid {
     }
 }
 
-/// Owner rows per chunk of the force pass and of the spring storage (fixed, so that the
-/// result does not depend on the thread count).
+/// Owner rows per chunk of the force pass (fixed, so that the result does not depend on
+/// the thread count).
 pub(crate) const ROWS: usize = 1024;
 
-/// The tangential springs of the pairs of one chunk of `ROWS` owner rows that are in
-/// contact: bit k of `in_contact` is set when entry k of the chunk (counted from the
-/// chunk's first entry) holds a spring, and `springs` holds those springs in entry order.
-/// A pair that is listed but not touching has no spring (it would be zero), so the
-/// storage is 24 B per *contact*, not per listed pair. The force pass reads the old
-/// springs from the front and pushes the new ones at the back, so the queue never holds
-/// much more than the chunk's contacts and needs no second buffer.
+/// The contact list: the Verlet pairs whose gap was below the contact skin at its build,
+/// in compressed rows by owner (a subset of the Verlet rows, in their order), with the
+/// tangential spring of each entry (m; zero while the pair does not touch).
 #[derive(Clone, Debug, Default)]
-pub(crate) struct ChunkSprings {
-    pub(crate) in_contact: Vec<u64>,
-    pub(crate) springs: std::collections::VecDeque<Vec3>,
+pub(crate) struct ContactList {
+    pub(crate) offsets: Vec<u32>,
+    pub(crate) partner: Vec<u32>,
+    pub(crate) spring: Vec<Vec3>,
 }
 
-impl ChunkSprings {
-    fn memory_bytes(&self) -> usize {
-        self.in_contact.capacity() * 8 + self.springs.capacity() * std::mem::size_of::<Vec3>()
-    }
-}
-
-/// The Verlet neighbour list with contact history.
+/// The Verlet neighbour list, its contact list and the contact history.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
     skin: f64,
+    contact_skin: f64,
     pub(crate) offsets: Vec<u32>,
     pub(crate) partner: Vec<u32>,
-    /// Springs by chunk of `ROWS` owner rows.
-    pub(crate) springs: Vec<ChunkSprings>,
-    /// Positions at the build, in f32 (12 B instead of 24 B a particle); the rounding is
-    /// bounded by `ref_margin` and added to the displacement, so the rebuild test stays
-    /// conservative.
+    pub(crate) contacts: ContactList,
+    /// Positions at the contact-list build, in f32 (12 B instead of 24 B a particle); the
+    /// rounding is bounded by `ref_margin` and added to the displacement, so the rebuild
+    /// tests stay conservative.
     ref_pos: Vec<[f32; 3]>,
     ref_margin: f64,
+    /// Bound on every particle's displacement from the Verlet build to the last
+    /// contact-list build (m): the sum of the epochs' largest displacements.
+    drift: f64,
     builds: u64,
+    contact_builds: u64,
 }
 
 /// Particles per parallel chunk when building.
 const CHUNK: usize = 512;
 
 impl NeighbourList {
-    /// An empty list with skin `skin` (m).
+    /// An empty list with Verlet skin `skin` (m) and a contact list of the same skin.
     pub fn new(skin: f64) -> NeighbourList {
         NeighbourList {
             skin,
+            contact_skin: skin,
             ..Default::default()
         }
     }
 
-    /// The skin s (m).
+    /// The Verlet skin s (m).
     pub fn skin(&self) -> f64 {
         self.skin
     }
 
-    /// How many times the list was built.
+    /// The contact-list skin s_c ≤ s (m).
+    pub fn contact_skin(&self) -> f64 {
+        self.contact_skin
+    }
+
+    /// How many times the Verlet list was built.
     pub fn builds(&self) -> u64 {
         self.builds
+    }
+
+    /// How many times the contact list was built (with each Verlet build, and between).
+    pub fn contact_builds(&self) -> u64 {
+        self.contact_builds
+    }
+
+    /// Number of pairs in the contact list, each with a spring slot.
+    pub fn contact_list_len(&self) -> usize {
+        self.contacts.partner.len()
     }
 
     /// Number of listed pairs.
@@ -190,49 +213,59 @@ impl NeighbourList {
         })
     }
 
-    /// Number of pairs holding a tangential spring (those in contact at the last force
-    /// evaluation).
-    pub fn spring_count(&self) -> usize {
-        self.springs.iter().map(|c| c.springs.len()).sum()
-    }
-
     /// The tangential spring of each listed pair, aligned with [`NeighbourList::pairs`]
     /// (m): zero for a pair not in contact.
     pub fn histories(&self) -> Vec<Vec3> {
         let mut out = vec![Vec3::zeros(); self.partner.len()];
-        for (c, cs) in self.springs.iter().enumerate() {
-            let base = self.offsets[c * ROWS] as usize;
-            for (k, h) in set_bits(&cs.in_contact).zip(cs.springs.iter()) {
-                out[base + k] = *h;
+        let c = &self.contacts;
+        for i in 0..c.offsets.len().saturating_sub(1) {
+            let mut e = self.offsets[i] as usize;
+            for k in c.offsets[i] as usize..c.offsets[i + 1] as usize {
+                // The contact row is a subsequence of the Verlet row.
+                while e < self.offsets[i + 1] as usize && self.partner[e] != c.partner[k] {
+                    e += 1;
+                }
+                if let Some(h) = out.get_mut(e) {
+                    *h = c.spring[k];
+                }
             }
         }
         out
     }
 
-    /// Largest displacement since the last build (m), rounding margin of the f32
-    /// reference included; infinite before the first build or after the particle count
-    /// changed.
+    /// Bound on the largest displacement since the last Verlet build (m): the epochs'
+    /// largest displacements since then summed, rounding margins of the f32 references
+    /// included; infinite before the first build or after the particle count changed.
     pub fn max_displacement(&self, pos: &[Vec3]) -> f64 {
         if self.ref_pos.len() != pos.len() || self.builds == 0 {
             return f64::INFINITY;
         }
-        pos.par_iter()
-            .zip(&self.ref_pos)
-            .with_min_len(4096)
-            .map(|(p, r)| displacement2(p, r))
-            .reduce(|| 0.0, f64::max)
-            .sqrt()
+        self.drift
+            + pos
+                .par_iter()
+                .zip(&self.ref_pos)
+                .with_min_len(4096)
+                .map(|(p, r)| displacement2(p, r))
+                .reduce(|| 0.0, f64::max)
+                .sqrt()
             + self.ref_margin
     }
 
-    /// Reference positions and their rounding margin (m), for a fused displacement test.
+    /// Reference positions of the contact-list build and their rounding margin (m), for a
+    /// fused displacement test.
     pub(crate) fn reference(&self) -> (&[[f32; 3]], f64) {
         (&self.ref_pos, self.ref_margin)
     }
 
-    /// Rebuilds the list for the particles, carrying the springs of surviving pairs.
-    /// `old_ids` are the ids of the storage slots as they were at the last build (equal
-    /// to `ids` unless the storage was re-sorted or a particle removed since).
+    /// Bound on the displacement from the Verlet build to the last contact-list build (m).
+    pub(crate) fn drift(&self) -> f64 {
+        self.drift
+    }
+
+    /// Rebuilds the Verlet list and its contact list for the particles, carrying the
+    /// springs of surviving pairs. `old_ids` are the ids of the storage slots as they were
+    /// at the last build (equal to `ids` unless the storage was re-sorted or a particle
+    /// removed since).
     pub fn build(&mut self, pos: &[Vec3], radius: &[f64], ids: &[u64], old_ids: &[u64]) {
         let n = pos.len();
         let r_max = radius.iter().cloned().fold(0.0, f64::max);
@@ -264,26 +297,11 @@ impl NeighbourList {
                 (counts, partners)
             })
             .collect();
-        // Old state, for the spring transfer by id: the spring of every old entry, or
-        // none (a flat, transient copy).
-        let old_offsets = std::mem::take(&mut self.offsets);
-        let old_partner = std::mem::take(&mut self.partner);
-        let old_springs = std::mem::take(&mut self.springs);
-        let mut old_slot = vec![u32::MAX; old_partner.len()];
-        let mut old_flat: Vec<Vec3> =
-            Vec::with_capacity(old_springs.iter().map(|c| c.springs.len()).sum());
-        for (c, cs) in old_springs.into_iter().enumerate() {
-            let base = old_offsets[c * ROWS] as usize;
-            for (k, h) in set_bits(&cs.in_contact).zip(cs.springs) {
-                old_slot[base + k] = old_flat.len() as u32;
-                old_flat.push(h);
-            }
-        }
-        let old_rows = OldRows::new(old_ids, ids);
-
+        self.offsets.clear();
         self.offsets.reserve_exact(n + 1);
         self.offsets.push(0);
         let total: usize = chunks.iter().map(|c| c.1.len()).sum();
+        self.partner.clear();
         self.partner.reserve_exact(total);
         for (counts, partners) in &chunks {
             for &c in counts {
@@ -293,46 +311,76 @@ impl NeighbourList {
             self.partner.extend_from_slice(partners);
         }
         drop(chunks);
-        let n_chunks = n.div_ceil(ROWS);
-        self.springs = Vec::with_capacity(n_chunks);
-        for c in 0..n_chunks {
-            let (a, b) = (c * ROWS, ((c + 1) * ROWS).min(n));
-            let base = self.offsets[a] as usize;
-            let len = self.offsets[b] as usize - base;
-            let mut cs = ChunkSprings {
-                in_contact: vec![0; len.div_ceil(64)],
-                springs: Default::default(),
-            };
-            if !old_flat.is_empty() {
+        self.builds += 1;
+        self.drift = 0.0;
+        self.fill_contacts(pos, radius, ids, old_ids);
+    }
+
+    /// Rebuilds the contact list alone from the Verlet list, for the same storage order,
+    /// once some particle has moved `moved` (m, a bound) since the last contact build.
+    pub(crate) fn build_contacts(&mut self, pos: &[Vec3], radius: &[f64], ids: &[u64], moved: f64) {
+        self.drift += moved;
+        self.fill_contacts(pos, radius, ids, ids);
+    }
+
+    /// Fills the contact list from the Verlet list, carrying the springs of the old
+    /// contact list by id (`old_ids`: the ids of the storage slots at its build), and
+    /// takes the reference positions.
+    fn fill_contacts(&mut self, pos: &[Vec3], radius: &[f64], ids: &[u64], old_ids: &[u64]) {
+        let n = pos.len();
+        let old = std::mem::take(&mut self.contacts);
+        let old_rows = OldRows::new(old_ids, ids);
+        let (offsets, partner, sc) = (&self.offsets, &self.partner, self.contact_skin);
+        let old = &old;
+        let chunks: Vec<(Vec<u32>, Vec<u32>, Vec<Vec3>)> = (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let (a, b) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
+                let mut counts = Vec::with_capacity(b - a);
+                let mut partners = Vec::with_capacity((b - a) * 4);
+                let mut springs = Vec::with_capacity((b - a) * 4);
                 for i in a..b {
-                    let Some(oi) = old_rows.of(i, ids[i]) else {
-                        continue;
-                    };
-                    if oi + 1 >= old_offsets.len() {
-                        continue;
-                    }
-                    let old = old_offsets[oi] as usize..old_offsets[oi + 1] as usize;
-                    for e in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-                        let pid = ids[self.partner[e] as usize];
-                        for oe in old.clone() {
-                            if old_ids[old_partner[oe] as usize] == pid {
-                                let s = old_slot[oe];
-                                if s != u32::MAX {
-                                    let k = e - base;
-                                    cs.in_contact[k / 64] |= 1 << (k % 64);
-                                    cs.springs.push_back(old_flat[s as usize]);
-                                }
-                                break;
-                            }
+                    let before = partners.len();
+                    let (pi, ri) = (pos[i], radius[i]);
+                    let old_row = old_rows
+                        .of(i, ids[i])
+                        .filter(|&oi| oi + 1 < old.offsets.len())
+                        .map_or(0..0, |oi| {
+                            old.offsets[oi] as usize..old.offsets[oi + 1] as usize
+                        });
+                    for &j in &partner[offsets[i] as usize..offsets[i + 1] as usize] {
+                        let cut = ri + radius[j as usize] + sc;
+                        if (pos[j as usize] - pi).norm_squared() < cut * cut {
+                            let pid = ids[j as usize];
+                            let spring = old_row
+                                .clone()
+                                .find(|&oe| old_ids[old.partner[oe] as usize] == pid)
+                                .map_or(Vec3::zeros(), |oe| old.spring[oe]);
+                            partners.push(j);
+                            springs.push(spring);
                         }
                     }
+                    counts.push((partners.len() - before) as u32);
                 }
+                (counts, partners, springs)
+            })
+            .collect();
+        let total: usize = chunks.iter().map(|c| c.1.len()).sum();
+        let mut cl = ContactList {
+            offsets: Vec::with_capacity(n + 1),
+            partner: Vec::with_capacity(total),
+            spring: Vec::with_capacity(total),
+        };
+        cl.offsets.push(0);
+        for (counts, partners, springs) in &chunks {
+            for &c in counts {
+                let last = *cl.offsets.last().unwrap_or(&0);
+                cl.offsets.push(last + c);
             }
-            // Room for a few new contacts without growing in the time loop.
-            let room = cs.springs.len() / 8 + 16;
-            cs.springs.reserve_exact(room);
-            self.springs.push(cs);
+            cl.partner.extend_from_slice(partners);
+            cl.spring.extend_from_slice(springs);
         }
+        self.contacts = cl;
         self.ref_pos.clear();
         self.ref_pos.reserve_exact(n);
         let mut max_abs: f64 = 0.0;
@@ -343,22 +391,18 @@ impl NeighbourList {
         // Each f32 coordinate is within |x| 2^-24 of the f64 one; √3 |x|max 2^-23 bounds
         // the length of the rounding with a factor 2 to spare.
         self.ref_margin = 3f64.sqrt() * max_abs * f64::from(f32::EPSILON);
-        self.builds += 1;
+        self.contact_builds += 1;
     }
 
-    /// Heap bytes held (entries, springs, reference positions).
+    /// Heap bytes held (Verlet and contact entries, springs, reference positions).
     pub fn memory_bytes(&self) -> usize {
+        let c = &self.contacts;
         (self.offsets.capacity() + self.partner.capacity()) * 4
-            + self
-                .springs
-                .iter()
-                .map(ChunkSprings::memory_bytes)
-                .sum::<usize>()
-            + self.springs.capacity() * std::mem::size_of::<ChunkSprings>()
+            + (c.offsets.capacity() + c.partner.capacity()) * 4
+            + c.spring.capacity() * std::mem::size_of::<Vec3>()
             + self.ref_pos.capacity() * 12
     }
 }
-
 /// |x − r|² with the f32 reference r widened to f64.
 #[inline]
 pub(crate) fn displacement2(x: &Vec3, r: &[f32; 3]) -> f64 {
@@ -371,9 +415,11 @@ pub(crate) fn displacement2(x: &Vec3, r: &[f32; 3]) -> f64 {
 }
 
 impl NeighbourList {
-    /// The same list, to be built next with skin `skin` (m).
-    pub(crate) fn with_skin(mut self, skin: f64) -> NeighbourList {
+    /// The same list, to be built next with Verlet skin `skin` and contact skin
+    /// `contact_skin` (m).
+    pub(crate) fn with_skins(mut self, skin: f64, contact_skin: f64) -> NeighbourList {
         self.skin = skin;
+        self.contact_skin = contact_skin.min(skin);
         self
     }
 }

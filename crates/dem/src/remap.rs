@@ -35,19 +35,3 @@ impl OldRows {
         }
     }
 }
-
-/// The positions of the set bits of `words` (bit `b` of word `w` is position
-/// `64 w + b`), in increasing order.
-pub(crate) fn set_bits(words: &[u64]) -> impl Iterator<Item = usize> + '_ {
-    words.iter().enumerate().flat_map(|(w, &word)| {
-        let mut bits = word;
-        std::iter::from_fn(move || {
-            if bits == 0 {
-                return None;
-            }
-            let k = w * 64 + bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            Some(k)
-        })
-    })
-}

@@ -3,9 +3,11 @@
 //! One step of size h (velocity Verlet, see [`crate::integrate`]):
 //! 1. half kick with the forces of the previous step and drift, in one pass that also
 //!    zeroes the contact forces and finds the largest displacement; walls translate;
-//! 2. rebuild the neighbour and wall lists if some particle moved more than half the skin
-//!    (re-sorting the storage by cell every `resort_interval` rebuilds); 3. contact forces:
-//!    every listed pair is evaluated once, by fixed chunks of `ROWS` owner rows in three
+//! 2. rebuild the neighbour and wall lists if some particle may have moved more than half
+//!    the skin (re-sorting the storage by cell every `resort_interval` rebuilds), or else
+//!    the contact list alone if some particle moved more than half the contact skin (see
+//!    [`crate::neighbour`]); 3. contact forces: every pair of the contact list is
+//!    evaluated once, by fixed chunks of `ROWS` owner rows in three
 //!    phases (chunks c ≡ 0, 1, 2 mod 3), each chunk adding the owner's and the partner's
 //!    share at once into its window of rows c − 1 … c + 1, which the other chunks of its
 //!    phase do not touch; the order of the additions is fixed by the list alone, so 1 and
@@ -47,6 +49,11 @@ pub struct WorldParams {
     pub gravity: Vec3,
     /// Verlet skin as a fraction of the largest diameter (default 0.2).
     pub skin_fraction: f64,
+    /// Skin of the contact list, the pairs the force pass walks, as a fraction of the
+    /// Verlet skin, in (0, 1] (default 0.1; 1 walks the whole Verlet list). Results do
+    /// not depend on it; a thinner skin walks fewer pairs but rebuilds the contact list
+    /// (from the Verlet list, without a grid) more often.
+    pub contact_skin_fraction: f64,
     /// Re-sort the particle storage by cell every this many list builds (0 = never;
     /// default 10).
     pub resort_interval: u64,
@@ -61,6 +68,7 @@ impl Default for WorldParams {
         WorldParams {
             gravity: Vec3::new(0.0, 0.0, -9.81),
             skin_fraction: 0.2,
+            contact_skin_fraction: 0.1,
             resort_interval: 10,
             overlap_policy: OverlapPolicy::Error,
             time_step: TimeStepPolicy::default(),
@@ -106,6 +114,14 @@ impl World {
                 name: "skin_fraction",
                 value: params.skin_fraction,
                 reason: "must be finite and > 0",
+            });
+        }
+        let c = params.contact_skin_fraction;
+        if !(c.is_finite() && c > 0.0 && c <= 1.0) {
+            return Err(DemError::InvalidParameter {
+                name: "contact_skin_fraction",
+                value: c,
+                reason: "must be in (0, 1]",
             });
         }
         if !params.gravity.iter().all(|g| g.is_finite()) {
@@ -421,6 +437,7 @@ impl World {
         if closed_bad {
             self.non_finite()?;
         }
+        // Since the contact-list build; plus the drift, a bound since the Verlet build.
         let moved = if reference.len() == self.particles.len() && self.nlist.builds() > 0 {
             d2.sqrt() + margin
         } else {
@@ -434,8 +451,12 @@ impl World {
         if bad {
             self.non_finite()?;
         }
-        if self.needs_rebuild(moved) {
+        if self.needs_rebuild(self.nlist.drift() + moved) {
             self.rebuild();
+        } else if 2.0 * moved > self.nlist.contact_skin() {
+            let p = &self.particles;
+            self.nlist
+                .build_contacts(&p.position, &p.radius, &p.id, moved);
         }
         self.compute_forces(h);
         if close && kick_check(&mut self.particles, g, 0.5 * h) {
@@ -588,7 +609,8 @@ impl World {
             }
             self.particles.permute(&order);
         }
-        self.nlist = std::mem::take(&mut self.nlist).with_skin(skin);
+        self.nlist = std::mem::take(&mut self.nlist)
+            .with_skins(skin, skin * self.params.contact_skin_fraction);
         let old_ids = self.ids_at_build.take();
         let p = &self.particles;
         let old = old_ids.as_deref().unwrap_or(&p.id);
@@ -601,7 +623,7 @@ impl World {
     /// Adds the contact forces and torques of the current state to the (zeroed) force
     /// and torque arrays.
     ///
-    /// Particle pairs, by chunks of `ROWS` owner rows: chunk c writes only to its
+    /// Contact-list pairs, by chunks of `ROWS` owner rows: chunk c writes only to its
     /// *window*, the rows of chunks c − 1, c and c + 1, so chunks c ≡ k (mod 3) have
     /// disjoint windows and run in parallel in phase k (k = 0, 1, 2). Each chunk walks its
     /// rows and entries in order, evaluates each pair once, sums the owner's share in
@@ -616,11 +638,21 @@ impl World {
         let nl = &mut self.nlist;
         let n_chunks = n.div_ceil(ROWS);
         self.far.resize_with(n_chunks, Vec::new);
+        let cl = &mut nl.contacts;
+        // The springs of each chunk's entries.
+        let mut slots = Vec::with_capacity(n_chunks);
+        let mut rest = &mut cl.spring[..];
+        for c in 0..n_chunks {
+            let (a, b) = (cl.offsets[c * ROWS], cl.offsets[((c + 1) * ROWS).min(n)]);
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut((b - a) as usize);
+            slots.push(Some(head));
+            rest = tail;
+        }
         let ctx = PairPass {
             law: self.law,
             mats: &self.materials,
-            offsets: &nl.offsets,
-            partner: &nl.partner,
+            offsets: &cl.offsets,
+            partner: &cl.partner,
             pos: &p.position,
             vel: &p.velocity,
             om: &p.omega,
@@ -628,20 +660,28 @@ impl World {
             mass: &p.mass,
             inr: &p.inertia,
             mat: &p.material,
+            uniform: match p.material.first() {
+                Some(&m) if p.material.iter().all(|&k| k == m) => {
+                    Some(*self.materials.pair(m as usize, m as usize))
+                }
+                _ => None,
+            },
             h,
         };
         for phase in 0..3 {
             let mut tasks = Vec::with_capacity(n_chunks / 3 + 1);
             let (mut f_rest, mut t_rest) = (&mut p.force[..], &mut p.torque[..]);
             let mut done = 0;
-            for ((c, springs), far) in nl
-                .springs
+            for (c, (slot, far)) in slots
                 .iter_mut()
-                .enumerate()
                 .zip(self.far.iter_mut())
+                .enumerate()
                 .skip(phase)
                 .step_by(3)
             {
+                let Some(springs) = slot.take() else {
+                    continue;
+                };
                 let (ws, we) = ((c * ROWS).saturating_sub(ROWS), ((c + 2) * ROWS).min(n));
                 let (_, f) = std::mem::take(&mut f_rest).split_at_mut(ws - done);
                 let (fw, f) = f.split_at_mut(we - ws);

@@ -151,6 +151,25 @@ fn bad_parameters_and_keywords_are_errors() {
             ..
         })
     ));
+    for (skin_fraction, contact_skin_fraction, name) in [
+        (0.0, 0.1, "skin_fraction"),
+        (0.2, 0.0, "contact_skin_fraction"),
+        (0.2, 1.5, "contact_skin_fraction"),
+        (0.2, f64::NAN, "contact_skin_fraction"),
+    ] {
+        let law = ContactLaw::hertz_mindlin();
+        let table = MaterialTable::new(vec![Material::glass()], law.damping).unwrap();
+        let params = WorldParams {
+            skin_fraction,
+            contact_skin_fraction,
+            ..Default::default()
+        };
+        let err = World::new(table, law, params).unwrap_err();
+        assert!(
+            matches!(err, DemError::InvalidParameter { name: n, .. } if n == name),
+            "{err}"
+        );
+    }
     let mut w = glass_world(OverlapPolicy::Error);
     assert!(matches!(
         w.add_particle(ParticleSpec::at_rest(Vec3::zeros(), 1e-3, 3)),

@@ -10,7 +10,7 @@ const BED: &str = concat!(
 );
 
 #[test]
-fn spout_bed_holds_at_most_330_bytes_per_particle() {
+fn spout_bed_holds_at_most_360_bytes_per_particle() {
     let bed = state_io::read_bed(BED).unwrap();
     assert_eq!(bed.len(), 24_500);
     let law = ContactLaw::hertz_mindlin();
@@ -33,24 +33,27 @@ fn spout_bed_holds_at_most_330_bytes_per_particle() {
     let n = w.particles().len() as f64;
     let per = w.memory_bytes() as f64 / n;
     eprintln!(
-        "{} pairs listed ({:.2}/particle), {} contacts, particles {:.0} B, list {:.0} B, total {per:.0} B/particle",
+        "{} pairs listed ({:.2}/particle), {} in the contact list, {} contacts, particles {:.0} B, list {:.0} B, total {per:.0} B/particle",
         w.neighbour_list().len(),
         w.neighbour_list().len() as f64 / n,
+        w.neighbour_list().contact_list_len(),
         w.contact_count(),
         w.particles().memory_bytes() as f64 / n,
         w.neighbour_list().memory_bytes() as f64 / n,
     );
     // A lower bound that cannot be cheated: positions, velocities, spins, forces, torques,
     // external force and torque (7 × 24 B), radius, mass, inertia, id, plus a 4 B partner
-    // index per listed pair and 24 B of spring history per contact.
+    // index per listed pair and a 4 B partner index and 24 B of spring history per
+    // contact-list entry.
     let floor = 7.0 * 24.0
         + 4.0 * 8.0
         + 4.0 * w.neighbour_list().len() as f64 / n
-        + 24.0 * w.neighbour_list().spring_count() as f64 / n;
+        + 28.0 * w.neighbour_list().contact_list_len() as f64 / n;
     assert!(per >= floor, "{per} < {floor}: memory_bytes misses arrays");
     // 775 B before the partner-share buffer held contacts only; 561 B after that; 316 B
     // measured once springs were stored per contact, the partner shares added directly
     // in a three-phase pass, the wall lists made one per-particle CSR and the reference
-    // positions f32 (see the crate README).
-    assert!(per <= 330.0, "{per:.0} B/particle");
+    // positions f32; 343 B with the contact list (a spring per entry, 1.3 entries a
+    // contact, instead of a queue of the contacts' springs; see the crate README).
+    assert!(per <= 360.0, "{per:.0} B/particle");
 }

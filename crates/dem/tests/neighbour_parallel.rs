@@ -11,13 +11,17 @@ use std::collections::BTreeSet;
 const L: f64 = 0.015;
 
 fn bed(seed: u64, resort_interval: u64, friction: f64) -> World {
-    let law = ContactLaw::hertz_mindlin();
-    let table =
-        MaterialTable::new(vec![mat(1e7, 0.3, 2500.0, 0.8, friction)], law.damping).unwrap();
     let params = WorldParams {
         resort_interval,
         ..Default::default()
     };
+    bed_with(seed, friction, params)
+}
+
+fn bed_with(seed: u64, friction: f64, params: WorldParams) -> World {
+    let law = ContactLaw::hertz_mindlin();
+    let table =
+        MaterialTable::new(vec![mat(1e7, 0.3, 2500.0, 0.8, friction)], law.damping).unwrap();
     let mut w = World::new(table, law, params).unwrap();
     for wall in Wall::box_inside(Vec3::zeros(), Vec3::repeat(L), 0).unwrap() {
         w.add_wall(wall).unwrap();
@@ -151,6 +155,41 @@ fn one_and_two_threads_give_bitwise_identical_results() {
         })
     };
     assert_eq!(run(1), run(2));
+}
+
+#[test]
+fn the_contact_skin_changes_no_bit() {
+    // The force pass walks the contact list, whose pairs outside it are certainly apart,
+    // so the forces, and the springs carried across the contact list's own rebuilds, must
+    // not depend on its skin. Without re-sorting, the storage order, and with it every
+    // summation order, is the same in both runs.
+    let run = |contact_skin_fraction: f64| {
+        let params = WorldParams {
+            resort_interval: 0,
+            contact_skin_fraction,
+            ..Default::default()
+        };
+        let mut w = bed_with(5, 0.5, params);
+        w.run(1500).unwrap();
+        assert!(w.contact_count() > 10);
+        let nl = w.neighbour_list();
+        let v: Vec<u64> = w
+            .particles()
+            .velocities()
+            .iter()
+            .flat_map(|v| [v.x, v.y, v.z].map(f64::to_bits))
+            .collect();
+        (by_id(&w), v, nl.builds(), nl.contact_builds())
+    };
+    let (a, va, verlet_a, contact_a) = run(1.0);
+    let (b, vb, verlet_b, contact_b) = run(0.05);
+    // With the full skin the contact list is the Verlet list, built with it.
+    assert_eq!(contact_a, verlet_a);
+    assert!(
+        contact_b > 3 * verlet_b,
+        "{contact_b} contact-list builds for {verlet_b} Verlet builds"
+    );
+    assert!(a == b && va == vb, "the contact skin changed the result");
 }
 
 #[test]

@@ -112,11 +112,13 @@ fn bed_bench(quick: bool) -> BenchResult {
         let n = w.particles().len() as f64;
         let v = throughput(&mut w, 10, min_s)?;
         eprintln!(
-            "    E = {e_mod:e} Pa: dt = {:.3e} s, {} pairs listed, {} contacts, {} list builds",
+            "    E = {e_mod:e} Pa: dt = {:.3e} s, {} pairs listed, {} in the contact list, {} contacts, {} list builds, {} contact-list builds",
             w.time_step(),
             w.neighbour_list().len(),
+            w.neighbour_list().contact_list_len(),
             w.contact_count(),
-            w.neighbour_list().builds()
+            w.neighbour_list().builds(),
+            w.neighbour_list().contact_builds()
         );
         rows.push(Figure {
             name: format!("step bed-24500 E{e_mod:e}"),
