@@ -13,13 +13,13 @@
 //!    another, so the processor overlaps them instead of discarding their work at each
 //!    mispredicted contact test; a lane whose pair does not touch computes values that
 //!    are never read;
-//! 2. *sum*: in entry order, each touching pair's new spring is stored, its share added
-//!    to its owner's sum and to its partner (or queued in the far buffer); a pair that
-//!    does not touch gets a zero spring and adds nothing.
+//! 2. *sum*, without a branch on contact: in entry order, each pair's new spring is
+//!    stored and its shares added to its owner's sum and to its partner (or queued in the
+//!    far buffer); a pair that does not touch has a zero spring and zero shares (+0.0).
 //!
 //! Every sum is formed with the same operations in the same order as a single loop over
-//! the touching pairs would form it, so neither the grouping nor the contact skin changes
-//! a bit of the result.
+//! the touching pairs would form it (adding +0.0 changes no bit of a sum that starts at
+//! +0.0), so neither the grouping nor the contact skin changes a bit of the result.
 
 use crate::contact::block::{self, Block, LANES};
 use crate::contact::{ContactInput, ContactLaw};
@@ -163,6 +163,12 @@ impl PairPass<'_> {
                             let (b, s) = (&mut blocks[(e - e0) / LANES], (e - e0) % LANES);
                             if touches(b, s) {
                                 self.scalar_lane(b, s, i, j);
+                            } else {
+                                for v in
+                                    [&mut b.hist, &mut b.force, &mut b.torque_i, &mut b.torque_j]
+                                {
+                                    put(v, s, &Vec3::zeros());
+                                }
                             }
                         }
                     }
@@ -171,11 +177,8 @@ impl PairPass<'_> {
             for i in g0..g1 {
                 let (mut fs, mut ts) = (Vec3::zeros(), Vec3::zeros());
                 for e in self.offsets[i] as usize..self.offsets[i + 1] as usize {
+                    // A pair that does not touch has zero spring and shares.
                     let (b, s) = (&blocks[(e - e0) / LANES], (e - e0) % LANES);
-                    if !touches(b, s) {
-                        springs[e - base] = Vec3::zeros();
-                        continue;
-                    }
                     springs[e - base] = get(&b.hist, s);
                     let f = get(&b.force, s);
                     let tj = get(&b.torque_j, s);

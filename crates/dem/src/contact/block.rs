@@ -21,7 +21,8 @@ pub(crate) const LANES: usize = 8;
 type Lanes = [f64; LANES];
 
 /// One block of contacts: the inputs of each lane, the spring (advanced in place) and the
-/// outputs. Lanes past the block's count hold stale values that are computed and ignored.
+/// outputs, which are zero for a lane whose pair does not touch. Lanes past the block's
+/// count hold stale values that are computed and ignored.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Block {
     /// x_i − x_j (m), by component.
@@ -231,9 +232,14 @@ fn lanes(b: &mut Block, ratio: f64, dt: f64) {
         }
     });
     let arm = cross(&n, &f);
-    b.force = map3(|c, l| n[c][l] * f_n[l] + f[c][l]);
-    b.torque_i = map3(|c, l| -arm[c][l] * li[l] + 0.0);
-    b.torque_j = map3(|c, l| -arm[c][l] * lj[l] - 0.0);
+    // Lanes whose pair does not touch give a zero spring, force and torques (+0.0, which
+    // leaves every sum's bits unchanged).
+    let touch = map(|l| if b.dist2[l] < rs[l] * rs[l] { 1.0 } else { 0.0 });
+    let keep = |t: f64, x: f64| if t > 0.0 { x } else { 0.0 };
+    b.hist = map3(|c, l| keep(touch[l], b.hist[c][l]));
+    b.force = map3(|c, l| keep(touch[l], n[c][l] * f_n[l] + f[c][l]));
+    b.torque_i = map3(|c, l| keep(touch[l], -arm[c][l] * li[l] + 0.0));
+    b.torque_j = map3(|c, l| keep(touch[l], -arm[c][l] * lj[l] - 0.0));
 }
 
 #[cfg(test)]
