@@ -9,9 +9,9 @@
 //! The force pass walks the *contact list* instead: the Verlet pairs whose gap was below
 //! a thinner skin s_c ≤ s at its build, a subset in the same order, rebuilt from the
 //! Verlet list (no grid) once some particle has moved more than s_c/2 since. In a dense,
-//! slow bed it holds little more than the contacts (1.1–1.3 a contact for the spout bed)
-//! where the Verlet list holds two entries a contact, so the pass tests and gathers
-//! about half as many pairs. The Verlet list's own test bounds each particle's
+//! slow bed it holds little more than the contacts (1.2 entries a contact in the settled
+//! spout bed at s_c = s/20) where the Verlet list holds two, so the pass gathers about
+//! 40 % fewer pairs and needs no filter sweep. The Verlet list's own test bounds each particle's
 //! displacement since the Verlet build by the sum of the largest displacements of the
 //! contact epochs (triangle inequality), so one reference position a particle serves
 //! both. This is a two-level Verlet list in the sense of the multiple-time-step neighbour

@@ -134,10 +134,20 @@ impl PairPass<'_> {
                 }
                 blocks.resize(used, fresh);
             }
+            // Each entry's owner, without a branch per row: mark where each row starts
+            // (a later, empty row overwrites the mark of its successor's start), then
+            // carry the marks forward, rows being in increasing order.
             owner.clear();
+            owner.resize(entries, 0);
             for i in g0..g1 {
-                let len = (self.offsets[i + 1] - self.offsets[i]) as usize;
-                owner.extend(std::iter::repeat_n(i as u32, len));
+                if let Some(o) = owner.get_mut(self.offsets[i] as usize - e0) {
+                    *o = i as u32;
+                }
+            }
+            let mut cur = g0 as u32;
+            for o in owner.iter_mut() {
+                cur = cur.max(*o);
+                *o = cur;
             }
             let e1 = e0 + entries;
             let (own, part) = (&owner[..entries], &self.partner[e0..e1]);

@@ -50,7 +50,7 @@ pub struct WorldParams {
     /// Verlet skin as a fraction of the largest diameter (default 0.2).
     pub skin_fraction: f64,
     /// Skin of the contact list, the pairs the force pass walks, as a fraction of the
-    /// Verlet skin, in (0, 1] (default 0.1; 1 walks the whole Verlet list). Results do
+    /// Verlet skin, in (0, 1] (default 0.05; 1 walks the whole Verlet list). Results do
     /// not depend on it; a thinner skin walks fewer pairs but rebuilds the contact list
     /// (from the Verlet list, without a grid) more often.
     pub contact_skin_fraction: f64,
@@ -68,7 +68,7 @@ impl Default for WorldParams {
         WorldParams {
             gravity: Vec3::new(0.0, 0.0, -9.81),
             skin_fraction: 0.2,
-            contact_skin_fraction: 0.1,
+            contact_skin_fraction: 0.05,
             resort_interval: 10,
             overlap_policy: OverlapPolicy::Error,
             time_step: TimeStepPolicy::default(),
