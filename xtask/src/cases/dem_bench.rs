@@ -28,7 +28,7 @@ pub fn benches() -> Vec<BenchCase> {
         },
         BenchCase {
             name: "dem/liggghts",
-            description: "the spout bed in LIGGGHTS (Hertz, tangential history, same step and steps), 1 core, when installed; best of 3 rounds alternating with sluice (quick: 1)",
+            description: "the spout bed in LIGGGHTS (Hertz, tangential history, same step), 1 core, when installed; fastest of 3 rounds of 10 runs of 200 steps, alternating with sluice (quick: 1 run)",
             run: liggghts_bench,
         },
     ]
@@ -224,7 +224,7 @@ fn scaling_bench(quick: bool) -> BenchResult {
 }
 
 /// LIGGGHTS on the spout bed: Hertz with tangential history, the paper's glass, the same
-/// step and number of steps as sluice; particle-steps per second of its main loop on one
+/// step and batches of steps as sluice; particle-steps per second of its main loop on one
 /// core, and the ratio sluice / LIGGGHTS per core (sluice timed on one thread in the same
 /// call). Skipped with a message when the `liggghts` binary is absent, and in the
 /// 2-thread pass (LIGGGHTS runs serially here).
@@ -245,19 +245,24 @@ fn liggghts_bench(quick: bool) -> BenchResult {
         eprintln!("    LIGGGHTS runs serially: measured in the 1-thread pass only");
         return Ok(Vec::new());
     }
-    let (steps, rounds) = if quick { (200, 1) } else { (2000, 3) };
-    // sluice on one thread, same bed, step and number of steps, alternating with
-    // LIGGGHTS; each keeps its fastest round (the machines are shared: the fastest run is
-    // the least disturbed one, and alternating exposes both to the same disturbances).
+    let (steps, batches, rounds) = if quick { (200, 1, 1) } else { (200, 10, 3) };
+    // sluice on one thread, same bed, step and steps, alternating with LIGGGHTS; each
+    // run is `batches` timed batches of `steps` steps, and each code keeps its fastest
+    // batch over all rounds (the machines are shared: the fastest batch is the least
+    // disturbed one, and short batches alternating in rounds expose both codes to the
+    // same disturbances; LIGGGHTS times each `run` itself, its "Loop time", which leaves
+    // out the run's set-up as sluice's batches leave out the world's).
     let (mut sluice, mut lig, mut n) = (0.0f64, 0.0f64, 0);
     for _ in 0..rounds {
         let mut w = bed_world(6e10, 20)?;
         let dt = w.time_step();
         n = w.particles().len();
-        let t0 = Instant::now();
-        e(w.run(steps))?;
-        sluice = sluice.max((n * steps) as f64 / t0.elapsed().as_secs_f64());
-        lig = lig.max(run_liggghts(&exe, dt, steps)?);
+        for _ in 0..batches {
+            let t0 = Instant::now();
+            e(w.run(steps))?;
+            sluice = sluice.max((n * steps) as f64 / t0.elapsed().as_secs_f64());
+        }
+        lig = lig.max(run_liggghts(&exe, dt, steps, batches)?);
     }
     Ok(vec![
         Figure {
@@ -281,9 +286,9 @@ fn liggghts_bench(quick: bool) -> BenchResult {
     ])
 }
 
-/// Runs LIGGGHTS on the bed for `steps` steps of `dt` (s); returns particle-steps per
-/// second of its main loop ("Loop time").
-fn run_liggghts(exe: &str, dt: f64, steps: usize) -> Result<f64, String> {
+/// Runs LIGGGHTS on the bed for `batches` runs of `steps` steps of `dt` (s); returns the
+/// particle-steps per second of its fastest run's main loop ("Loop time").
+fn run_liggghts(exe: &str, dt: f64, steps: usize, batches: usize) -> Result<f64, String> {
     use std::fmt::Write as _;
     let bed = read_bed()?;
     let dir = std::env::temp_dir().join(format!("sluice-liggghts-{}", std::process::id()));
@@ -339,10 +344,10 @@ fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n",
             );
         }
     }
-    let _ = write!(
-        script,
-        "fix integr all nve/sphere\nthermo {steps}\nrun {steps}\n"
-    );
+    let _ = write!(script, "fix integr all nve/sphere\nthermo {steps}\n");
+    for _ in 0..batches {
+        let _ = writeln!(script, "run {steps}");
+    }
     let io = |x: std::io::Error| format!("{}: {x}", dir.display());
     std::fs::write(dir.join("bed.data"), data).map_err(io)?;
     std::fs::write(dir.join("in.bed"), script).map_err(io)?;
@@ -361,27 +366,34 @@ fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n",
             text.lines().rev().take(5).collect::<Vec<_>>().join(" | ")
         ));
     }
-    // "Loop time of 12.3 on 1 procs for 200 steps with 24500 atoms"
-    let line = text
-        .lines()
-        .find(|l| l.starts_with("Loop time of"))
-        .ok_or_else(|| format!("{exe}: no 'Loop time' line in its output"))?;
-    let words: Vec<&str> = line.split_whitespace().collect();
-    let secs: f64 = words
-        .get(3)
-        .and_then(|s| s.parse().ok())
-        .ok_or("Loop time")?;
-    let atoms: f64 = words
-        .iter()
-        .position(|&w| w == "with")
-        .and_then(|k| words.get(k + 1))
-        .and_then(|s| s.parse().ok())
-        .ok_or("atom count")?;
-    if atoms as usize != bed.len() {
+    // "Loop time of 12.3 on 1 procs for 200 steps with 24500 atoms", once a run.
+    let mut best = 0.0f64;
+    let mut runs = 0;
+    for line in text.lines().filter(|l| l.starts_with("Loop time of")) {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let secs: f64 = words
+            .get(3)
+            .and_then(|s| s.parse().ok())
+            .ok_or("Loop time")?;
+        let atoms: f64 = words
+            .iter()
+            .position(|&w| w == "with")
+            .and_then(|k| words.get(k + 1))
+            .and_then(|s| s.parse().ok())
+            .ok_or("atom count")?;
+        if atoms as usize != bed.len() {
+            return Err(format!(
+                "{exe} kept {atoms} of {} atoms (lost some at the box)",
+                bed.len()
+            ));
+        }
+        best = best.max(atoms * steps as f64 / secs);
+        runs += 1;
+    }
+    if runs != batches {
         return Err(format!(
-            "{exe} kept {atoms} of {} atoms (lost some at the box)",
-            bed.len()
+            "{exe}: {runs} 'Loop time' lines in its output for {batches} runs"
         ));
     }
-    Ok(atoms * steps as f64 / secs)
+    Ok(best)
 }
