@@ -37,6 +37,76 @@ fn screen(vs: &[&Vec3]) -> f64 {
     vs.iter().map(|v| v.x + v.y + v.z).sum::<f64>() * 0.0
 }
 
+/// The inputs of a half kick besides the velocities and the contact forces: the
+/// increments Δv = (h/2)((F + F_ext)/m + g) and Δω = (h/2)(T + T_ext)/I.
+#[derive(Clone, Copy)]
+struct Kick<'a> {
+    mass: &'a [f64],
+    inertia: &'a [f64],
+    ext_force: &'a [Vec3],
+    ext_torque: &'a [Vec3],
+    external: bool,
+    gravity: Vec3,
+    hh: f64,
+}
+
+impl<'a> Kick<'a> {
+    /// From the masses, inertias, external force and torque with whether a coupling wrote
+    /// them, gravity and h/2 (the particles' fields one by one: a function taking the
+    /// particles would borrow the velocities the kick writes).
+    fn new(
+        mass: &'a [f64],
+        inertia: &'a [f64],
+        (ext_force, ext_torque, external): (&'a [Vec3], &'a [Vec3], bool),
+        gravity: Vec3,
+        hh: f64,
+    ) -> Kick<'a> {
+        Kick {
+            mass,
+            inertia,
+            ext_force,
+            ext_torque,
+            external,
+            gravity,
+            hh,
+        }
+    }
+
+    /// The inputs of particles `a..a + len`, cut to that length (no bounds checks in the
+    /// loops; the external arrays are read only once a coupling wrote them).
+    #[inline(always)]
+    fn window(&self, a: usize, len: usize) -> Kick<'a> {
+        let ext = |v: &'a [Vec3]| {
+            if self.external {
+                &v[a..a + len]
+            } else {
+                &v[..0]
+            }
+        };
+        Kick {
+            mass: &self.mass[a..a + len],
+            inertia: &self.inertia[a..a + len],
+            ext_force: ext(self.ext_force),
+            ext_torque: ext(self.ext_torque),
+            ..*self
+        }
+    }
+
+    /// (Δv, Δω) of particle `k` of the window, from its contact force and torque.
+    #[inline(always)]
+    fn increments(&self, k: usize, f: &Vec3, t: &Vec3) -> (Vec3, Vec3) {
+        let (fi, ti) = if self.external {
+            (*f + self.ext_force[k], *t + self.ext_torque[k])
+        } else {
+            (*f, *t)
+        };
+        (
+            (fi * (1.0 / self.mass[k]) + self.gravity) * self.hh,
+            ti * (self.hh / self.inertia[k]),
+        )
+    }
+}
+
 /// The first half kick and the drift in one pass, which also zeroes the contact force and
 /// torque for the coming force pass: v ← v + (h/2) a, ω ← ω + (h/2) α, x ← x + h v. With
 /// `closing`, the previous sub-step's closing half kick (same forces, so the same
@@ -54,47 +124,27 @@ pub(crate) fn kick_drift(
     h: f64,
     closing: bool,
 ) -> (bool, f64, bool) {
-    let hh = 0.5 * h;
-    let Particles {
-        position,
-        velocity,
-        omega,
-        mass,
-        inertia,
-        force,
-        torque,
-        ext_force,
-        ext_torque,
-        external,
-        ..
-    } = p;
-    let (mass, inertia, ext_force, ext_torque) = (&*mass, &*inertia, &*ext_force, &*ext_torque);
-    let ext = *external;
-    let use_ref = reference.len() == position.len();
-    let (closed, d2, end) = velocity
+    let ext = (&p.ext_force[..], &p.ext_torque[..], p.external);
+    let kick = Kick::new(&p.mass, &p.inertia, ext, gravity, 0.5 * h);
+    let use_ref = reference.len() == p.position.len();
+    let (closed, d2, end) = p
+        .velocity
         .par_chunks_mut(MIN_LEN)
-        .zip(omega.par_chunks_mut(MIN_LEN))
-        .zip(position.par_chunks_mut(MIN_LEN))
+        .zip(p.omega.par_chunks_mut(MIN_LEN))
+        .zip(p.position.par_chunks_mut(MIN_LEN))
         .zip(
-            force
+            p.force
                 .par_chunks_mut(MIN_LEN)
-                .zip(torque.par_chunks_mut(MIN_LEN)),
+                .zip(p.torque.par_chunks_mut(MIN_LEN)),
         )
         .enumerate()
         .map(|(c, (((v, w), x), (f, t)))| {
-            let a = c * MIN_LEN;
-            let len = v.len();
+            let (a, len) = (c * MIN_LEN, v.len());
             let (w, x, f, t) = (&mut w[..len], &mut x[..len], &mut f[..len], &mut t[..len]);
-            let (m, inr) = (&mass[a..a + len], &inertia[a..a + len]);
+            let kick = kick.window(a, len);
             let (mut closed, mut d2, mut end) = (0.0f64, 0.0f64, 0.0f64);
             for k in 0..len {
-                let (fi, ti) = if ext {
-                    (f[k] + ext_force[a + k], t[k] + ext_torque[a + k])
-                } else {
-                    (f[k], t[k])
-                };
-                let dv = (fi * (1.0 / m[k]) + gravity) * hh;
-                let dw = ti * (hh / inr[k]);
+                let (dv, dw) = kick.increments(k, &f[k], &t[k]);
                 if closing {
                     v[k] += dv;
                     w[k] += dw;
@@ -123,42 +173,23 @@ pub(crate) fn kick_drift(
 /// angular velocity may be non-finite (the positions, unchanged since the drift, were
 /// checked there; the screening is that of [`kick_drift`]).
 pub(crate) fn kick_check(p: &mut Particles, gravity: Vec3, hh: f64) -> bool {
-    let Particles {
-        velocity,
-        omega,
-        mass,
-        inertia,
-        force,
-        torque,
-        ext_force,
-        ext_torque,
-        external,
-        ..
-    } = p;
-    let ext = *external;
-    let bad = velocity
+    let ext = (&p.ext_force[..], &p.ext_torque[..], p.external);
+    let kick = Kick::new(&p.mass, &p.inertia, ext, gravity, hh);
+    let (force, torque) = (&p.force, &p.torque);
+    let bad = p
+        .velocity
         .par_chunks_mut(MIN_LEN)
-        .zip(omega.par_chunks_mut(MIN_LEN))
+        .zip(p.omega.par_chunks_mut(MIN_LEN))
         .enumerate()
         .map(|(c, (v, w))| {
-            let a = c * MIN_LEN;
-            let len = v.len();
-            let w = &mut w[..len];
-            let (m, inr, f, t) = (
-                &mass[a..a + len],
-                &inertia[a..a + len],
-                &force[a..a + len],
-                &torque[a..a + len],
-            );
+            let (a, len) = (c * MIN_LEN, v.len());
+            let (w, f, t) = (&mut w[..len], &force[a..a + len], &torque[a..a + len]);
+            let kick = kick.window(a, len);
             let mut bad = 0.0;
             for k in 0..len {
-                let (fi, ti) = if ext {
-                    (f[k] + ext_force[a + k], t[k] + ext_torque[a + k])
-                } else {
-                    (f[k], t[k])
-                };
-                v[k] += (fi * (1.0 / m[k]) + gravity) * hh;
-                w[k] += ti * (hh / inr[k]);
+                let (dv, dw) = kick.increments(k, &f[k], &t[k]);
+                v[k] += dv;
+                w[k] += dw;
                 bad += screen(&[&v[k], &w[k]]);
             }
             bad
