@@ -24,7 +24,7 @@ use crate::pair_pass::{FarShare, PairPass, Window};
 use crate::particles::{ParticleSpec, Particles};
 use crate::timestep::{StepLimits, SubCycling, TimeStepPolicy, hertz_contact_time, rayleigh_time};
 use crate::walls::{Wall, WallLists};
-use crate::{DemError, MaterialTable, NormalModel, Vec3};
+use crate::{DemError, MaterialTable, NormalModel, PairProperties, Vec3};
 use rayon::prelude::*;
 
 /// What to do with particles overlapping at the start.
@@ -87,6 +87,9 @@ pub struct World {
     nlist: NeighbourList,
     wlists: WallLists,
     wall_disp_at_build: Vec<Vec3>,
+    /// The pair properties when every particle has the same material, found at each list
+    /// build (every change of the particle set goes through one).
+    uniform_pair: Option<PairProperties>,
     /// Partner shares of contacts whose partner lies outside the owner's window, one
     /// buffer per chunk of `ROWS` owner rows (empty when the storage is sorted by cell
     /// and a cell layer holds fewer than `ROWS` particles).
@@ -159,6 +162,7 @@ impl World {
             nlist: NeighbourList::new(0.0),
             wlists: WallLists::default(),
             wall_disp_at_build: Vec::new(),
+            uniform_pair: None,
             far: Vec::new(),
             ids_at_build: None,
             dt: 0.0,
@@ -618,6 +622,13 @@ impl World {
         self.wlists
             .build(&self.walls, &p.position, &p.radius, &p.id, old, skin);
         self.wall_disp_at_build = self.walls.iter().map(|w| w.displacement).collect();
+        let mat = &self.particles.material;
+        self.uniform_pair = match mat.first() {
+            Some(&m) if mat.iter().all(|&k| k == m) => {
+                Some(*self.materials.pair(m as usize, m as usize))
+            }
+            _ => None,
+        };
     }
 
     /// Adds the contact forces and torques of the current state to the (zeroed) force
@@ -660,12 +671,7 @@ impl World {
             mass: &p.mass,
             inr: &p.inertia,
             mat: &p.material,
-            uniform: match p.material.first() {
-                Some(&m) if p.material.iter().all(|&k| k == m) => {
-                    Some(*self.materials.pair(m as usize, m as usize))
-                }
-                _ => None,
-            },
+            uniform: self.uniform_pair,
             h,
         };
         for phase in 0..3 {

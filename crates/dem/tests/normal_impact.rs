@@ -168,3 +168,50 @@ fn chung_ooi_reference_values_reproduced_by_theory_functions() {
         );
     }
 }
+
+#[test]
+fn unlike_beads_collide_with_their_pair_modulus() {
+    // Two materials in one world, so the vector law reads the pair properties lane by
+    // lane: a stiff and a soft bead of equal size and density meet head-on; the contact
+    // time must be Hertz's with E* = 1/((1 − ν²)/E_1 + (1 − ν²)/E_2) within 1 %, where
+    // the stiff pair's E* would shorten it 25-fold.
+    let (e1, e2, v, gap) = (6e10, 1e7, 1.0, 1e-7);
+    let mut w = world(
+        vec![mat(e1, NU, RHO, 1.0, 0.0), mat(e2, NU, RHO, 1.0, 0.0)],
+        ContactLaw::hertz_mindlin(),
+    );
+    for (s, material) in [(-1.0, 0), (1.0, 1)] {
+        let spec = ParticleSpec {
+            velocity: Vec3::new(0.0, 0.0, -s * 0.5 * v),
+            ..ParticleSpec::at_rest(Vec3::new(0.0, 0.0, s * (R + 0.5 * gap)), R, material)
+        };
+        w.add_particle(spec).unwrap();
+    }
+    let m = RHO * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3);
+    let e_star = 1.0 / ((1.0 - NU * NU) / e1 + (1.0 - NU * NU) / e2);
+    let tc = hertz_contact_time(0.5 * m, 0.5 * R, e_star, v);
+    let h = (tc / 1000.0).min(w.step_limits().stable);
+    w.set_time_step(h, SubCycling::Refuse).unwrap();
+    let overlap = |w: &World| {
+        let p = w.particles().positions();
+        2.0 * R - (p[1] - p[0]).norm()
+    };
+    let (mut t_in, mut t_out) = (None, None);
+    let mut prev = overlap(&w);
+    for _ in 0..100_000 {
+        w.step().unwrap();
+        let (d, t) = (overlap(&w), w.time());
+        if prev <= 0.0 && d > 0.0 && t_in.is_none() {
+            t_in = Some(t - h + h * (-prev) / (d - prev));
+        }
+        if prev > 0.0 && d <= 0.0 && t_in.is_some() {
+            t_out = Some(t - h + h * prev / (prev - d));
+            break;
+        }
+        prev = d;
+    }
+    let got = t_out.unwrap() - t_in.unwrap();
+    let err = (got - tc).abs() / tc;
+    eprintln!("FIG unlike beads t_c {got:.4e} vs {tc:.4e} ({err:.2e})");
+    assert!(err <= 0.01, "t_c {got:.4e} against Hertz {tc:.4e}");
+}
