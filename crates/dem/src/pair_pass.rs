@@ -11,8 +11,8 @@
 //!    ([`crate::contact::block`]) or, for laws without one, lane by lane by
 //!    [`ContactLaw::evaluate`] for the touching lanes only; the lanes do not depend on one
 //!    another, so the processor overlaps them instead of discarding their work at each
-//!    mispredicted contact test; a lane whose pair does not touch computes values that
-//!    are never read;
+//!    mispredicted contact test; a lane whose pair does not touch comes out as zero
+//!    spring, force and torques;
 //! 2. *sum*, without a branch on contact: in entry order, each pair's new spring is
 //!    stored and its shares added to its owner's sum and to its partner (or queued in the
 //!    far buffer); a pair that does not touch has a zero spring and zero shares (+0.0).
