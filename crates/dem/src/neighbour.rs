@@ -304,10 +304,7 @@ impl NeighbourList {
         self.partner.clear();
         self.partner.reserve_exact(total);
         for (counts, partners) in &chunks {
-            for &c in counts {
-                let last = *self.offsets.last().unwrap_or(&0);
-                self.offsets.push(last + c);
-            }
+            push_rows(&mut self.offsets, counts);
             self.partner.extend_from_slice(partners);
         }
         drop(chunks);
@@ -373,10 +370,7 @@ impl NeighbourList {
         };
         cl.offsets.push(0);
         for (counts, partners, springs) in &chunks {
-            for &c in counts {
-                let last = *cl.offsets.last().unwrap_or(&0);
-                cl.offsets.push(last + c);
-            }
+            push_rows(&mut cl.offsets, counts);
             cl.partner.extend_from_slice(partners);
             cl.spring.extend_from_slice(springs);
         }
@@ -403,6 +397,14 @@ impl NeighbourList {
             + self.ref_pos.capacity() * 12
     }
 }
+/// Appends the row ends of rows with `counts` entries to compressed-row `offsets`.
+fn push_rows(offsets: &mut Vec<u32>, counts: &[u32]) {
+    for &c in counts {
+        let last = *offsets.last().unwrap_or(&0);
+        offsets.push(last + c);
+    }
+}
+
 /// |x − r|² with the f32 reference r widened to f64.
 #[inline]
 pub(crate) fn displacement2(x: &Vec3, r: &[f32; 3]) -> f64 {

@@ -167,18 +167,13 @@ impl PairPass<'_> {
                     }
                 }
                 None => {
-                    for i in g0..g1 {
-                        for e in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-                            let j = self.partner[e] as usize;
-                            let (b, s) = (&mut blocks[(e - e0) / LANES], (e - e0) % LANES);
-                            if touches(b, s) {
-                                self.scalar_lane(b, s, i, j);
-                            } else {
-                                for v in
-                                    [&mut b.hist, &mut b.force, &mut b.torque_i, &mut b.torque_j]
-                                {
-                                    put(v, s, &Vec3::zeros());
-                                }
+                    for l in 0..entries {
+                        let (b, s) = (&mut blocks[l / LANES], l % LANES);
+                        if touches(b, s) {
+                            self.scalar_lane(b, s, own[l] as usize, part[l] as usize);
+                        } else {
+                            for v in [&mut b.hist, &mut b.force, &mut b.torque_i, &mut b.torque_j] {
+                                put(v, s, &Vec3::zeros());
                             }
                         }
                     }
