@@ -23,6 +23,7 @@ mod cg;
 mod jacobi;
 mod multigrid;
 mod operator;
+mod rows;
 mod stencil;
 
 pub use assemble::PoissonMatrix;

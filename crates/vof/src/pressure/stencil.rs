@@ -19,6 +19,8 @@
 
 use rayon::prelude::*;
 
+use super::rows::{Across, Row};
+
 /// Cells below which a kernel runs on the calling thread: rayon's per-call cost (µs)
 /// exceeds the work of a small multigrid level. Each output is computed the same way
 /// either way, so results do not change.
@@ -157,11 +159,15 @@ pub(crate) struct Stencil {
     pub active: [bool; 3],
     pub periodic: [bool; 3],
     pub diag: Vec<f64>,
+    /// `1/diag`, 0 for a cell without weights (the relaxation leaves it at 0).
+    pub inv_diag: Vec<f64>,
     pub lo: [Vec<f64>; 3],
     pub hi: [Vec<f64>; 3],
     /// Whether no face carries a Dirichlet pressure: `A` is singular with the constants as
     /// its null space.
     pub closed: bool,
+    /// One row of zeros: the values of a missing neighbour row (its weights are 0).
+    zeros: Vec<f64>,
 }
 
 impl Stencil {
@@ -180,9 +186,11 @@ impl Stencil {
             active,
             periodic,
             diag: vec![0.0; len],
+            inv_diag: vec![0.0; len],
             lo: [arr(0), arr(1), arr(2)],
             hi: [arr(0), arr(1), arr(2)],
             closed: true,
+            zeros: vec![0.0; n[0]],
         }
     }
 
@@ -240,6 +248,9 @@ impl Stencil {
             }
         }
         self.closed = closed;
+        for (v, &d) in self.inv_diag.iter_mut().zip(&self.diag) {
+            *v = if d > 0.0 { 1.0 / d } else { 0.0 };
+        }
     }
 
     /// Index offsets of the low and high neighbour of line position `s` along an axis of
@@ -265,43 +276,55 @@ impl Stencil {
         (lo, hi)
     }
 
-    /// Neighbour offsets along y and z of the row `(j, k)`, constant along it (x is
-    /// handled per cell by [`Self::off_sum`]).
+    /// The kernel view of row `(j, k)`, whose first cell is `start`: its weights, and
+    /// the transverse neighbour rows' values from `x_row(offset)` (the `n_x` values
+    /// starting `offset` cells from `start`), zeros where a boundary has none.
     #[inline]
-    fn row_offsets(&self, j: usize, k: usize) -> [(isize, isize); 3] {
+    fn row<'a>(
+        &'a self,
+        start: usize,
+        j: usize,
+        k: usize,
+        x_row: impl Fn(isize) -> &'a [f64],
+    ) -> Row<'a> {
         let n = self.n;
+        let len = n[0];
+        let cut = |v: &'a [f64]| &v[start..start + len];
         let strides = [1, n[0], n[0] * n[1]];
-        let mut o = [(0, 0); 3];
+        let zero = Across {
+            wl: &self.zeros,
+            xl: &self.zeros,
+            wh: &self.zeros,
+            xh: &self.zeros,
+        };
+        let mut across = [zero; 2];
+        let mut m = 0;
         for (a, s) in [(1, j), (2, k)] {
-            if self.active[a] {
-                o[a] = Self::neighbours(s, n[a], strides[a], self.periodic[a]);
+            if !self.active[a] {
+                continue;
             }
-        }
-        o
-    }
-
-    /// `Σ_nb w_nb x_nb` at `cell` = `(i, j, k)` (the off-diagonal part, sign flipped),
-    /// with the row's y and z offsets `o` from [`Self::row_offsets`]. The sum runs over
-    /// the axes in order, as every kernel of the stencil does.
-    #[inline(always)]
-    fn off_sum(&self, x: &[f64], cell: usize, i: usize, o: &[(isize, isize); 3]) -> f64 {
-        let c = cell as isize;
-        let mut s = 0.0;
-        if self.active[0] {
-            let (lo, hi) = if i > 0 && i + 1 < self.n[0] {
-                (-1, 1)
-            } else {
-                Self::neighbours(i, self.n[0], 1, self.periodic[0])
+            let (lo, hi) = Self::neighbours(s, n[a], strides[a], self.periodic[a]);
+            let values = |o: isize| if o == 0 { &self.zeros[..] } else { x_row(o) };
+            across[m] = Across {
+                wl: cut(&self.lo[a]),
+                xl: values(lo),
+                wh: cut(&self.hi[a]),
+                xh: values(hi),
             };
-            s += self.lo[0][cell] * x[(c + lo) as usize] + self.hi[0][cell] * x[(c + hi) as usize];
+            m += 1;
         }
-        for (a, &(lo, hi)) in o.iter().enumerate().skip(1) {
-            if self.active[a] {
-                s += self.lo[a][cell] * x[(c + lo) as usize]
-                    + self.hi[a][cell] * x[(c + hi) as usize];
-            }
+        let (wl, wh) = if self.active[0] {
+            (cut(&self.lo[0]), cut(&self.hi[0]))
+        } else {
+            (&self.zeros[..], &self.zeros[..])
+        };
+        Row {
+            wl,
+            wh,
+            periodic: self.active[0] && self.periodic[0],
+            across,
+            m,
         }
-        s
     }
 
     /// `y = A x`, in parallel over z-slabs.
@@ -323,46 +346,65 @@ impl Stencil {
             .with_min_len(min_slabs(slab))
             .enumerate()
             .for_each(|(k, ys)| {
-                for j in 0..n[1] {
-                    let o = self.row_offsets(j, k);
-                    for i in 0..n[0] {
-                        let local = i + n[0] * j;
-                        let cell = local + slab * k;
-                        let ax = self.diag[cell] * x[cell] - self.off_sum(x, cell, i, &o);
-                        ys[local] = f(cell, ax);
-                    }
+                for (j, yr) in ys.chunks_exact_mut(n[0]).enumerate() {
+                    let start = n[0] * j + slab * k;
+                    let at = |o: isize| {
+                        let s = (start as isize + o) as usize;
+                        &x[s..s + n[0]]
+                    };
+                    let row = self.row(start, j, k, at);
+                    row.product(&x[start..start + n[0]], &self.diag[start..], |i, ax| {
+                        yr[i] = f(start + i, ax);
+                    });
                 }
             });
     }
 
-    /// The Gauss–Seidel value of `cell` from its neighbours in `x`.
-    #[inline(always)]
-    fn relaxed(&self, b: &[f64], x: &[f64], cell: usize, i: usize, o: &[(isize, isize); 3]) -> f64 {
-        let d = self.diag[cell];
-        if d > 0.0 {
-            (b[cell] + self.off_sum(x, cell, i, o)) / d
-        } else {
-            0.0
-        }
+    /// Relaxes row `(j, k)` (first cell `start`) of `x` in place for `colour`, its
+    /// neighbour rows read from `x` too (they hold only cells of other rows).
+    fn relax_in_place(
+        &self,
+        b: &[f64],
+        x: &mut [f64],
+        start: usize,
+        j: usize,
+        k: usize,
+        colour: usize,
+    ) {
+        let len = self.n[0];
+        let (before, rest) = x.split_at_mut(start);
+        let (row, after) = rest.split_at_mut(len);
+        let (before, after): (&[f64], &[f64]) = (before, after);
+        let at = |o: isize| {
+            if o < 0 {
+                let s = (start as isize + o) as usize;
+                &before[s..s + len]
+            } else {
+                let s = o as usize - len;
+                &after[s..s + len]
+            }
+        };
+        self.row(start, j, k, at).relax(
+            row,
+            &b[start..],
+            &self.inv_diag[start..],
+            (colour + j + k) % 2,
+        );
     }
 
     /// One red–black Gauss–Seidel half sweep over the cells of `colour` (`(i+j+k) % 2`).
     /// A cell's update reads only cells of the other colour, so updating in place gives
     /// the same values in any order: on one thread (or a grid of one parallel task) the
-    /// sweep runs in place; otherwise new values go to `tmp` per slab and then back to
-    /// `x`. The result is the same for any thread count.
+    /// sweep runs in place; otherwise each slab is copied to `tmp`, relaxed there from
+    /// the neighbours in `x`, and copied back. The result is the same for any thread
+    /// count.
     pub fn gauss_seidel_colour(&self, b: &[f64], x: &mut [f64], tmp: &mut [f64], colour: usize) {
         let n = self.n;
         let slab = n[0] * n[1];
         if rayon::current_num_threads() == 1 || n[2] <= min_slabs(slab) {
             for k in 0..n[2] {
                 for j in 0..n[1] {
-                    let o = self.row_offsets(j, k);
-                    let start = (colour + j + k) % 2;
-                    for i in (start..n[0]).step_by(2) {
-                        let cell = i + n[0] * j + slab * k;
-                        x[cell] = self.relaxed(b, x, cell, i, &o);
-                    }
+                    self.relax_in_place(b, x, n[0] * j + slab * k, j, k, colour);
                 }
             }
             return;
@@ -373,29 +415,23 @@ impl Stencil {
                 .with_min_len(min_slabs(slab))
                 .enumerate()
                 .for_each(|(k, ts)| {
-                    for j in 0..n[1] {
-                        let o = self.row_offsets(j, k);
-                        let start = (colour + j + k) % 2;
-                        for i in (start..n[0]).step_by(2) {
-                            let local = i + n[0] * j;
-                            ts[local] = self.relaxed(b, xr, local + slab * k, i, &o);
-                        }
+                    ts.copy_from_slice(&xr[slab * k..slab * (k + 1)]);
+                    for (j, tr) in ts.chunks_exact_mut(n[0]).enumerate() {
+                        let start = n[0] * j + slab * k;
+                        let at = |o: isize| {
+                            let s = (start as isize + o) as usize;
+                            &xr[s..s + n[0]]
+                        };
+                        self.row(start, j, k, at).relax(
+                            tr,
+                            &b[start..],
+                            &self.inv_diag[start..],
+                            (colour + j + k) % 2,
+                        );
                     }
                 });
         }
-        x.par_chunks_mut(slab)
-            .zip(tmp.par_chunks(slab))
-            .with_min_len(min_slabs(slab))
-            .enumerate()
-            .for_each(|(k, (xs, ts))| {
-                for j in 0..n[1] {
-                    let start = (colour + j + k) % 2;
-                    for i in (start..n[0]).step_by(2) {
-                        let local = i + n[0] * j;
-                        xs[local] = ts[local];
-                    }
-                }
-            });
+        x.copy_from_slice(tmp);
     }
 
     /// Calls `f(row, col, value)` for the diagonal then the neighbours of every cell, in
