@@ -278,6 +278,43 @@ impl<L: Location> Field<L> {
         }
     }
 
+    /// The `len` samples `(i, j, k) … (i + len − 1, j, k)` of one row along x, as a
+    /// slice: kernels that walk a row read their neighbours through such lines, shifted
+    /// by one sample (or one row) each, and index them all with the same `i`. Panics
+    /// (slice bounds) outside the storage.
+    #[inline]
+    pub fn line(&self, i: isize, j: isize, k: isize, len: usize) -> &[Real] {
+        let s = self.index(i, j, k);
+        &self.data[s..s + len]
+    }
+
+    /// [`Field::line`] from `(by e_axis) + (0, j, k)`: the row `(j, k)` moved by `by`
+    /// samples along `axis` (x: along the row itself).
+    #[inline]
+    pub fn line_shifted(&self, axis: Axis, by: isize, j: isize, k: isize, len: usize) -> &[Real] {
+        let mut c = [0, j, k];
+        c[axis.index()] += by;
+        self.line(c[0], c[1], c[2], len)
+    }
+
+    /// Calls `f(j, k, row)` with the interior samples of every row along x (in x order),
+    /// in parallel over z-slabs. Ghosts are left as they are.
+    pub fn par_rows_mut(&mut self, f: impl Fn(isize, isize, &mut [Real]) + Sync) {
+        let (n, g, stride) = (self.n, self.g, self.stride);
+        self.data
+            .par_chunks_mut(stride[2])
+            .enumerate()
+            .skip(g[2])
+            .take(n[2])
+            .for_each(|(c, chunk)| {
+                let k = c as isize - g[2] as isize;
+                for j in 0..n[1] {
+                    let row = (j + g[1]) * stride[1] + g[0];
+                    f(j as isize, k, &mut chunk[row..row + n[0]]);
+                }
+            });
+    }
+
     /// Sets every interior sample to `f([i, j, k])`, in parallel over z-slabs. Ghosts
     /// are left as they are. `f` may read other fields (not this one).
     pub fn par_set_interior(&mut self, f: impl Fn([isize; 3]) -> Real + Sync) {
@@ -287,22 +324,11 @@ impl<L: Location> Field<L> {
     /// Calls `f([i, j, k], &mut sample)` for every interior sample, in parallel over
     /// z-slabs (each slab in x-fastest order).
     pub fn par_for_each_interior_mut(&mut self, f: impl Fn([isize; 3], &mut Real) + Sync) {
-        let (n, g, stride) = (self.n, self.g, self.stride);
-        let slab = stride[2];
-        self.data
-            .par_chunks_mut(slab)
-            .enumerate()
-            .skip(g[2])
-            .take(n[2])
-            .for_each(|(c, chunk)| {
-                let k = c as isize - g[2] as isize;
-                for j in 0..n[1] {
-                    let row = (j + g[1]) * stride[1] + g[0];
-                    for (i, v) in chunk[row..row + n[0]].iter_mut().enumerate() {
-                        f([i as isize, j as isize, k], v);
-                    }
-                }
-            });
+        self.par_rows_mut(|j, k, row| {
+            for (i, v) in row.iter_mut().enumerate() {
+                f([i as isize, j, k], v);
+            }
+        });
     }
 
     /// Calls `f([i, j, k], sample)` for every interior sample, serially, k slowest.

@@ -44,11 +44,13 @@ pub fn face_gradient_axis<L: FaceLocation>(
         out.par_set_interior(|_| 0.0);
         return Ok(());
     }
-    let (s, inv_h) = (step(phi, axis), 1.0 / phi.grid().h(axis));
-    let d = phi.data();
-    out.par_set_interior(|[i, j, k]| {
-        let c = phi.index(i, j, k);
-        (d[c] - d[c - s]) * inv_h
+    let inv_h = 1.0 / phi.grid().h(axis);
+    out.par_rows_mut(|j, k, o| {
+        let n = o.len();
+        let (lo, hi) = (phi.line_shifted(axis, -1, j, k, n), phi.line(0, j, k, n));
+        for (i, v) in o.iter_mut().enumerate() {
+            *v = (hi[i] - lo[i]) * inv_h;
+        }
     });
     Ok(())
 }
@@ -60,20 +62,23 @@ pub fn face_gradient(phi: &CellField, out: &mut StaggeredVector) -> Result<(), M
     face_gradient_axis(phi, &mut out.z)
 }
 
-/// `(u_{c+e} − u_c)/h` along `L::AXIS` at cell `c`, zero on a flat axis.
+/// The low and high faces of the cells of row `(j, k)` along `L::AXIS` (`n` cells), or
+/// `None` on a flat axis.
 #[inline]
-fn face_difference<L: FaceLocation>(
+fn cell_faces<L: FaceLocation>(
     u: &Field<L>,
     active: bool,
-    inv_h: Real,
-    ijk: [isize; 3],
-) -> Real {
-    if !active {
-        return 0.0;
-    }
-    let f = u.index(ijk[0], ijk[1], ijk[2]);
-    let d = u.data();
-    (d[f + step(u, L::AXIS)] - d[f]) * inv_h
+    j: isize,
+    k: isize,
+    n: usize,
+) -> Option<[&[Real]; 2]> {
+    active.then(|| [u.line(0, j, k, n), u.line_shifted(L::AXIS, 1, j, k, n)])
+}
+
+/// `(u_{c+e} − u_c)/h` at cell `i` of a row from [`cell_faces`], zero on a flat axis.
+#[inline(always)]
+fn face_difference(faces: &Option<[&[Real]; 2]>, inv_h: Real, i: usize) -> Real {
+    faces.map_or(0.0, |[lo, hi]| (hi[i] - lo[i]) * inv_h)
 }
 
 /// Divergence of face-normal components `u` (per unit volume: `Σ_a Δ_a u_a / h_a`).
@@ -84,34 +89,45 @@ pub fn divergence(u: &StaggeredVector, out: &mut CellField) -> Result<(), MeshEr
     let g = out.grid().clone();
     let act = Axis::ALL.map(|a| g.is_active(a));
     let inv = g.spacing().map(|h| 1.0 / h);
-    out.par_set_interior(|ijk| {
-        face_difference(&u.x, act[0], inv[0], ijk)
-            + face_difference(&u.y, act[1], inv[1], ijk)
-            + face_difference(&u.z, act[2], inv[2], ijk)
+    out.par_rows_mut(|j, k, o| {
+        let n = o.len();
+        let fx = cell_faces(&u.x, act[0], j, k, n);
+        let fy = cell_faces(&u.y, act[1], j, k, n);
+        let fz = cell_faces(&u.z, act[2], j, k, n);
+        for (i, v) in o.iter_mut().enumerate() {
+            *v = face_difference(&fx, inv[0], i)
+                + face_difference(&fy, inv[1], i)
+                + face_difference(&fz, inv[2], i);
+        }
     });
     Ok(())
 }
 
 /// The flux difference `[β_{c+e}(φ_{c+e} − φ_c) − β_c(φ_c − φ_{c−e})]/h²` along
-/// `L::AXIS` at cell `c`; zero on a flat axis.
+/// `L::AXIS` at the cells of row `(j, k)`, added to `out`; nothing on a flat axis.
 #[inline]
-fn flux_difference<L: FaceLocation>(
+fn add_flux_difference<L: FaceLocation>(
     phi: &CellField,
     beta: &Field<L>,
     active: bool,
     inv_h2: Real,
-    ijk: [isize; 3],
-) -> Real {
+    (j, k): (isize, isize),
+    out: &mut [Real],
+) {
     if !active {
-        return 0.0;
+        return;
     }
-    let (c, f) = (
-        phi.index(ijk[0], ijk[1], ijk[2]),
-        beta.index(ijk[0], ijk[1], ijk[2]),
+    let n = out.len();
+    let a = L::AXIS;
+    let (pm, p0, pp) = (
+        phi.line_shifted(a, -1, j, k, n),
+        phi.line(0, j, k, n),
+        phi.line_shifted(a, 1, j, k, n),
     );
-    let (p, b) = (phi.data(), beta.data());
-    let (sp, sb) = (step(phi, L::AXIS), step(beta, L::AXIS));
-    (b[f + sb] * (p[c + sp] - p[c]) - b[f] * (p[c] - p[c - sp])) * inv_h2
+    let (bl, bh) = (beta.line(0, j, k, n), beta.line_shifted(a, 1, j, k, n));
+    for (i, v) in out.iter_mut().enumerate() {
+        *v += (bh[i] * (pp[i] - p0[i]) - bl[i] * (p0[i] - pm[i])) * inv_h2;
+    }
 }
 
 /// Variable-coefficient Laplacian `∇·(β∇φ)` with `β` on faces (symmetric in the two
@@ -128,10 +144,11 @@ pub fn laplacian(
     let g = out.grid().clone();
     let act = Axis::ALL.map(|a| g.is_active(a));
     let inv2 = g.spacing().map(|h| 1.0 / (h * h));
-    out.par_set_interior(|ijk| {
-        flux_difference(phi, &beta.x, act[0], inv2[0], ijk)
-            + flux_difference(phi, &beta.y, act[1], inv2[1], ijk)
-            + flux_difference(phi, &beta.z, act[2], inv2[2], ijk)
+    out.par_rows_mut(|j, k, o| {
+        o.fill(0.0);
+        add_flux_difference(phi, &beta.x, act[0], inv2[0], (j, k), o);
+        add_flux_difference(phi, &beta.y, act[1], inv2[1], (j, k), o);
+        add_flux_difference(phi, &beta.z, act[2], inv2[2], (j, k), o);
     });
     Ok(())
 }
@@ -177,10 +194,12 @@ fn cell_to_face_with<L: FaceLocation>(
         });
         return Ok(());
     }
-    let s = step(phi, L::AXIS);
-    out.par_set_interior(|[i, j, k]| {
-        let c = phi.index(i, j, k);
-        mean(p[c - s], p[c])
+    out.par_rows_mut(|j, k, o| {
+        let n = o.len();
+        let (lo, hi) = (phi.line_shifted(L::AXIS, -1, j, k, n), phi.line(0, j, k, n));
+        for (i, v) in o.iter_mut().enumerate() {
+            *v = mean(lo[i], hi[i]);
+        }
     });
     Ok(())
 }
@@ -221,11 +240,12 @@ pub fn face_to_cell_axis<L: FaceLocation>(
     out: &mut Field<Cell>,
 ) -> Result<(), MeshError> {
     same_grid(u, out)?;
-    let s = step(u, L::AXIS);
-    let d = u.data();
-    out.par_set_interior(|[i, j, k]| {
-        let f = u.index(i, j, k);
-        0.5 * (d[f] + d[f + s])
+    out.par_rows_mut(|j, k, o| {
+        let n = o.len();
+        let (lo, hi) = (u.line(0, j, k, n), u.line_shifted(L::AXIS, 1, j, k, n));
+        for (i, v) in o.iter_mut().enumerate() {
+            *v = 0.5 * (lo[i] + hi[i]);
+        }
     });
     Ok(())
 }

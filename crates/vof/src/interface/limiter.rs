@@ -14,12 +14,12 @@
 //! by the boundary fluxes.
 
 use sluice_mesh::{
-    Axis, Bc, CellField, Grid, PatchKind, Side, StaggeredVector, divergence, fill_ghosts,
+    Axis, Bc, CellField, FaceLocation, Field, Grid, PatchKind, Side, StaggeredVector, divergence,
+    fill_ghosts,
 };
 
 use super::TransportInput;
 use crate::FlowError;
-use crate::momentum::{View, shift};
 
 /// Zero-gradient ghost rule (periodic sides copy).
 pub(crate) fn neumann(_: &PatchKind, _: Side, _: f64) -> Bc {
@@ -74,15 +74,19 @@ impl Limiter {
             Some(v) => (Some(v.old), Some(v.new)),
             None => (None, None),
         };
-        let eps = |f: Option<&CellField>, c: [isize; 3]| f.map_or(1.0, |e| e.get(c[0], c[1], c[2]));
         flux.x.copy_from(&low.x)?;
         flux.y.copy_from(&low.y)?;
         flux.z.copy_from(&low.z)?;
         divergence(low, &mut self.div)?;
         {
             let (g, d) = (&*gamma, &self.div);
-            self.mass.par_set_interior(|c| {
-                eps(e0, c) * g.get(c[0], c[1], c[2]) - dt * d.get(c[0], c[1], c[2])
+            self.mass.par_rows_mut(|j, k, m| {
+                let n = m.len();
+                let (g, d) = (g.line(0, j, k, n), d.line(0, j, k, n));
+                let e = e0.map(|e| e.line(0, j, k, n));
+                for (i, v) in m.iter_mut().enumerate() {
+                    *v = e.map_or(1.0, |e| e[i]) * g[i] - dt * d[i];
+                }
             });
         }
         self.update_low(e1, b, t)?;
@@ -90,77 +94,117 @@ impl Limiter {
         let grid = gamma.grid().clone();
         let active = Axis::ALL.map(|a| grid.is_active(a));
         {
-            let (g, l) = (View::new(gamma), View::new(&self.low));
-            let extreme = |c: [isize; 3], pick: fn(f64, f64) -> f64| {
-                let mut m = pick(g.at(c), l.at(c));
-                for (a, &on) in active.iter().enumerate() {
-                    if on {
-                        for s in [-1, 1] {
-                            let nb = shift(c, a, s);
-                            m = pick(m, pick(g.at(nb), l.at(nb)));
+            let (g, l) = (&*gamma, &self.low);
+            let extreme = |j: isize, k: isize, out: &mut [f64], pick: fn(f64, f64) -> f64| {
+                let n = out.len();
+                let (g0, l0) = (g.line(0, j, k, n), l.line(0, j, k, n));
+                for (i, v) in out.iter_mut().enumerate() {
+                    *v = pick(g0[i], l0[i]);
+                }
+                for axis in Axis::ALL {
+                    if !active[axis.index()] {
+                        continue;
+                    }
+                    for s in [-1, 1] {
+                        let gs = g.line_shifted(axis, s, j, k, n);
+                        let ls = l.line_shifted(axis, s, j, k, n);
+                        for (i, v) in out.iter_mut().enumerate() {
+                            *v = pick(*v, pick(gs[i], ls[i]));
                         }
                     }
                 }
-                m
             };
-            self.gmax
-                .par_set_interior(|c| extreme(c, f64::max).min(1.0));
-            self.gmin
-                .par_set_interior(|c| extreme(c, f64::min).max(0.0));
+            self.gmax.par_rows_mut(|j, k, o| {
+                extreme(j, k, o, f64::max);
+                o.iter_mut().for_each(|v| *v = v.min(1.0));
+            });
+            self.gmin.par_rows_mut(|j, k, o| {
+                extreme(j, k, o, f64::min);
+                o.iter_mut().for_each(|v| *v = v.max(0.0));
+            });
         }
         let h = grid.spacing();
         for _ in 0..passes {
             {
-                let av = [View::new(&anti.x), View::new(&anti.y), View::new(&anti.z)];
+                let anti = &*anti;
                 let (l, gmax, gmin) = (&self.low, &self.gmax, &self.gmin);
-                // The antidiffusive inflow (`into`) or outflow of cell `c`.
-                let sum = |c: [isize; 3], into: bool| {
-                    let mut p = 0.0;
-                    for a in 0..3 {
-                        if !active[a] {
-                            continue;
+                // `out = (Q, P)`: with `P` the antidiffusive inflow (`into`) or outflow
+                // of each cell of row (j, k), `out ← R = min(1, max(Q, 0)/P)` (1 without
+                // flow).
+                let ratio = |j: isize, k: isize, out: &mut [f64], into: bool| {
+                    let n = out.len();
+                    let faces = [
+                        active[0].then(|| anti.x.line(0, j, k, n + 1)),
+                        active[1].then(|| anti.y.line(0, j, k, n)),
+                        active[2].then(|| anti.z.line(0, j, k, n)),
+                    ];
+                    let high = [
+                        None,
+                        active[1].then(|| anti.y.line(0, j + 1, k, n)),
+                        active[2].then(|| anti.z.line(0, j, k + 1, n)),
+                    ];
+                    for (i, q) in out.iter_mut().enumerate() {
+                        let mut p = 0.0;
+                        for a in 0..3 {
+                            let Some(f) = faces[a] else { continue };
+                            let (lo, hi) = match high[a] {
+                                Some(up) => (f[i], up[i]),
+                                None => (f[i], f[i + 1]),
+                            };
+                            p += if into {
+                                dt * (lo.max(0.0) + (-hi).max(0.0)) / h[a]
+                            } else {
+                                dt * ((-lo).max(0.0) + hi.max(0.0)) / h[a]
+                            };
                         }
-                        let lo = av[a].at(c);
-                        let hi = av[a].at(shift(c, a, 1));
-                        p += if into {
-                            dt * (lo.max(0.0) + (-hi).max(0.0)) / h[a]
+                        *q = if p > 0.0 {
+                            (q.max(0.0) / p).min(1.0)
                         } else {
-                            dt * ((-lo).max(0.0) + hi.max(0.0)) / h[a]
+                            1.0
                         };
                     }
-                    p
                 };
-                let ratio = |q: f64, p: f64| {
-                    if p > 0.0 {
-                        (q.max(0.0) / p).min(1.0)
-                    } else {
-                        1.0
+                let headroom = |j: isize, k: isize, out: &mut [f64], into: bool| {
+                    let n = out.len();
+                    let (l0, gx, gn) = (
+                        l.line(0, j, k, n),
+                        gmax.line(0, j, k, n),
+                        gmin.line(0, j, k, n),
+                    );
+                    let e = e1.map(|e| e.line(0, j, k, n));
+                    for (i, q) in out.iter_mut().enumerate() {
+                        let room = if into { gx[i] - l0[i] } else { l0[i] - gn[i] };
+                        *q = e.map_or(1.0, |e| e[i]) * room;
                     }
                 };
-                self.rplus.par_set_interior(|c| {
-                    let q = eps(e1, c) * (gmax.get(c[0], c[1], c[2]) - l.get(c[0], c[1], c[2]));
-                    ratio(q, sum(c, true))
+                self.rplus.par_rows_mut(|j, k, o| {
+                    headroom(j, k, o, true);
+                    ratio(j, k, o, true);
                 });
-                self.rminus.par_set_interior(|c| {
-                    let q = eps(e1, c) * (l.get(c[0], c[1], c[2]) - gmin.get(c[0], c[1], c[2]));
-                    ratio(q, sum(c, false))
+                self.rminus.par_rows_mut(|j, k, o| {
+                    headroom(j, k, o, false);
+                    ratio(j, k, o, false);
                 });
             }
             fill_ghosts(&mut self.rplus, b, t, neumann)?;
             fill_ghosts(&mut self.rminus, b, t, neumann)?;
-            let (rp, rm) = (View::new(&self.rplus), View::new(&self.rminus));
+            let (rp, rm) = (&self.rplus, &self.rminus);
             limit_axis(&mut anti.x, &mut self.accepted.x, rp, rm);
             limit_axis(&mut anti.y, &mut self.accepted.y, rp, rm);
             limit_axis(&mut anti.z, &mut self.accepted.z, rp, rm);
             add_to(flux, &self.accepted);
             divergence(&self.accepted, &mut self.div)?;
             let d = &self.div;
-            self.mass
-                .par_for_each_interior_mut(|[i, j, k], m| *m -= dt * d.get(i, j, k));
+            self.mass.par_rows_mut(|j, k, m| {
+                let d = d.line(0, j, k, m.len());
+                for (i, v) in m.iter_mut().enumerate() {
+                    *v -= dt * d[i];
+                }
+            });
             self.update_low(e1, b, t)?;
         }
         let l = &self.low;
-        gamma.par_set_interior(|[i, j, k]| l.get(i, j, k));
+        gamma.par_rows_mut(|j, k, g| g.copy_from_slice(l.line(0, j, k, g.len())));
         Ok(())
     }
 
@@ -172,47 +216,73 @@ impl Limiter {
         t: f64,
     ) -> Result<(), FlowError> {
         let m = &self.mass;
-        self.low
-            .par_set_interior(|[i, j, k]| m.get(i, j, k) / e1.map_or(1.0, |e| e.get(i, j, k)));
+        self.low.par_rows_mut(|j, k, l| {
+            let n = l.len();
+            let m = m.line(0, j, k, n);
+            let e = e1.map(|e| e.line(0, j, k, n));
+            for (i, v) in l.iter_mut().enumerate() {
+                *v = m[i] / e.map_or(1.0, |e| e[i]);
+            }
+        });
         fill_ghosts(&mut self.low, b, t, neumann)?;
         Ok(())
     }
 }
 
-/// `accepted = λ A`, `A ← (1 − λ) A` on the faces of one axis.
-fn limit_axis<L: sluice_mesh::FaceLocation>(
-    anti: &mut sluice_mesh::Field<L>,
-    accepted: &mut sluice_mesh::Field<L>,
-    rp: View<'_>,
-    rm: View<'_>,
+/// `accepted = λ A`, `A ← (1 − λ) A` on the faces of one axis, `λ = min(R^+_r, R^−_d)`
+/// for the flux from cell `d` to cell `r` (the cells below and above each face).
+fn limit_axis<L: FaceLocation>(
+    anti: &mut Field<L>,
+    accepted: &mut Field<L>,
+    rp: &CellField,
+    rm: &CellField,
 ) {
-    let a = L::AXIS.index();
-    if !anti.grid().is_active(L::AXIS) {
-        accepted.par_set_interior(|_| 0.0);
+    let axis = L::AXIS;
+    if !anti.grid().is_active(axis) {
+        accepted.par_rows_mut(|_, _, o| o.fill(0.0));
         return;
     }
     {
         let an = &*anti;
-        accepted.par_set_interior(|f| {
-            let v = an.get(f[0], f[1], f[2]);
-            let lo = shift(f, a, -1);
-            let lambda = if v >= 0.0 {
-                rp.at(f).min(rm.at(lo))
-            } else {
-                rp.at(lo).min(rm.at(f))
-            };
-            lambda * v
+        accepted.par_rows_mut(|j, k, o| {
+            let n = o.len();
+            let v = an.line(0, j, k, n);
+            let (rp_hi, rm_hi) = (rp.line(0, j, k, n), rm.line(0, j, k, n));
+            let (rp_lo, rm_lo) = (
+                rp.line_shifted(axis, -1, j, k, n),
+                rm.line_shifted(axis, -1, j, k, n),
+            );
+            for (i, out) in o.iter_mut().enumerate() {
+                let lambda = if v[i] >= 0.0 {
+                    rp_hi[i].min(rm_lo[i])
+                } else {
+                    rp_lo[i].min(rm_hi[i])
+                };
+                *out = lambda * v[i];
+            }
         });
     }
     let acc = &*accepted;
-    anti.par_for_each_interior_mut(|[i, j, k], v| *v -= acc.get(i, j, k));
+    anti.par_rows_mut(|j, k, v| {
+        let a = acc.line(0, j, k, v.len());
+        for (i, x) in v.iter_mut().enumerate() {
+            *x -= a[i];
+        }
+    });
 }
 
+/// `flux += inc` on the interior faces of every axis.
 fn add_to(flux: &mut StaggeredVector, inc: &StaggeredVector) {
-    flux.x
-        .par_for_each_interior_mut(|[i, j, k], v| *v += inc.x.get(i, j, k));
-    flux.y
-        .par_for_each_interior_mut(|[i, j, k], v| *v += inc.y.get(i, j, k));
-    flux.z
-        .par_for_each_interior_mut(|[i, j, k], v| *v += inc.z.get(i, j, k));
+    add_axis(&mut flux.x, &inc.x);
+    add_axis(&mut flux.y, &inc.y);
+    add_axis(&mut flux.z, &inc.z);
+}
+
+fn add_axis<L: FaceLocation>(flux: &mut Field<L>, inc: &Field<L>) {
+    flux.par_rows_mut(|j, k, f| {
+        let d = inc.line(0, j, k, f.len());
+        for (i, v) in f.iter_mut().enumerate() {
+            *v += d[i];
+        }
+    });
 }
