@@ -39,9 +39,9 @@ pub fn control_volume_mass_change(mass_flux: &StaggeredVector, out: &mut Stagger
 
 /// The control-volume divergence of `m_cv q`, `q = u_a` reconstructed with the scheme
 /// (`Some`) or 1 (`None`).
-fn cv_axis<L: FaceLocation>(
-    carry: Option<(&FaceVelocity, AdvectionScheme)>,
-    m: &StaggeredVector,
+fn cv_axis<'a, L: FaceLocation>(
+    carry: Option<(&'a FaceVelocity, AdvectionScheme)>,
+    m: &'a StaggeredVector,
     out: &mut Field<L>,
 ) {
     let grid = m.grid().clone();
@@ -72,41 +72,57 @@ fn cv_axis<L: FaceLocation>(
             }
         }
     };
-    // Storage positions: each flux reads two mass-flux samples and four samples of
-    // `u_a` along `b`, at fixed strides from the face's own position in each field.
-    out.par_set_interior(|f| {
-        let pu = ua.index(f);
-        let mut total = 0.0;
+    // Each flux reads two mass-flux samples and four samples of `u_a` along `b`, at
+    // fixed offsets from the face: the kernel walks rows with a line per offset.
+    let unit = |ax: usize, s: isize| {
+        let mut d = [0; 3];
+        d[ax] = s;
+        d
+    };
+    let minus_a = |mut d: [isize; 3]| {
+        d[a] -= 1;
+        d
+    };
+    out.par_rows_mut(|j, k, o| {
+        let n = o.len();
+        o.fill(0.0);
         for b in 0..3 {
             if !active[b] {
                 continue;
             }
-            let sb = ua.stride(b);
             let mb = mass[b];
-            let pm = mb.index(f);
-            let (sm_b, sm_a) = (mb.stride(b), mb.stride(a));
-            let flux_at = |lo: isize| -> f64 {
-                let mt = if b == a {
-                    // Cell centre f + lo: between a-faces f + lo and f + lo + 1.
-                    0.5 * (mb.get(pm + lo * sm_b) + mb.get(pm + (lo + 1) * sm_b))
-                } else {
-                    // Edge at b-face index f_b + lo + 1, between cells f − e_a and f.
-                    let p = pm + (lo + 1) * sm_b;
-                    0.5 * (mb.get(p) + mb.get(p - sm_a))
-                };
-                let q0 = pu + (lo - 1) * sb;
-                carried(
-                    mt,
-                    [
-                        ua.get(q0),
-                        ua.get(q0 + sb),
-                        ua.get(q0 + 2 * sb),
-                        ua.get(q0 + 3 * sb),
-                    ],
-                )
+            let line = |v: View<'a>, d: [isize; 3]| v.line(d, j, k, n);
+            // u_a at offsets −2 … 2 along b.
+            let q = [-2, -1, 0, 1, 2].map(|s| line(ua, unit(b, s)));
+            // The mass fluxes through the control volume's low (lo = −1) and high
+            // (lo = 0) faces normal to b, each the mean of two samples.
+            let m = if b == a {
+                // Cell centres f − e_a and f: between a-faces f + lo and f + lo + 1.
+                let (m0, m1, m2) = (
+                    line(mb, unit(b, -1)),
+                    line(mb, [0; 3]),
+                    line(mb, unit(b, 1)),
+                );
+                [[m0, m1], [m1, m2]]
+            } else {
+                // Edges at b-face index f_b + lo + 1, between cells f − e_a and f.
+                [
+                    [line(mb, [0; 3]), line(mb, minus_a([0; 3]))],
+                    [line(mb, unit(b, 1)), line(mb, minus_a(unit(b, 1)))],
+                ]
             };
-            total += (flux_at(0) - flux_at(-1)) / h[b];
+            let hb = h[b];
+            for (i, v) in o.iter_mut().enumerate() {
+                let low = carried(
+                    0.5 * (m[0][0][i] + m[0][1][i]),
+                    [q[0][i], q[1][i], q[2][i], q[3][i]],
+                );
+                let high = carried(
+                    0.5 * (m[1][0][i] + m[1][1][i]),
+                    [q[1][i], q[2][i], q[3][i], q[4][i]],
+                );
+                *v += (high - low) / hb;
+            }
         }
-        total
     });
 }

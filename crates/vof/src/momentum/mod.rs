@@ -55,6 +55,14 @@ impl<'a> View<'a> {
         self.d[p as usize]
     }
 
+    /// The `len` samples from `(d_x, j + d_y, k + d_z)` along x: the samples at offset
+    /// `d` from those of row `(j, k)`, for kernels that walk rows.
+    #[inline]
+    pub(crate) fn line(&self, d: [isize; 3], j: isize, k: isize, len: usize) -> &'a [f64] {
+        let s = self.index([d[0], j + d[1], k + d[2]]) as usize;
+        &self.d[s..s + len]
+    }
+
     /// The storage stride along axis `a`.
     #[inline]
     pub(crate) fn stride(&self, a: usize) -> isize {
