@@ -128,43 +128,30 @@ impl Limiter {
             {
                 let anti = &*anti;
                 let (l, gmax, gmin) = (&self.low, &self.gmax, &self.gmin);
-                // `out = (Q, P)`: with `P` the antidiffusive inflow (`into`) or outflow
-                // of each cell of row (j, k), `out ← R = min(1, max(Q, 0)/P)` (1 without
-                // flow).
-                let ratio = |j: isize, k: isize, out: &mut [f64], into: bool| {
+                // `out ← P`, the antidiffusive inflow (`into`) or outflow of each cell
+                // of row (j, k), summed over the axes in order.
+                let inflow = |j: isize, k: isize, out: &mut [f64], into: bool| {
                     let n = out.len();
+                    out.fill(0.0);
                     let faces = [
-                        active[0].then(|| anti.x.line(0, j, k, n + 1)),
-                        active[1].then(|| anti.y.line(0, j, k, n)),
-                        active[2].then(|| anti.z.line(0, j, k, n)),
+                        active[0].then(|| (anti.x.line(0, j, k, n), anti.x.line(1, j, k, n))),
+                        active[1].then(|| (anti.y.line(0, j, k, n), anti.y.line(0, j + 1, k, n))),
+                        active[2].then(|| (anti.z.line(0, j, k, n), anti.z.line(0, j, k + 1, n))),
                     ];
-                    let high = [
-                        None,
-                        active[1].then(|| anti.y.line(0, j + 1, k, n)),
-                        active[2].then(|| anti.z.line(0, j, k + 1, n)),
-                    ];
-                    for (i, q) in out.iter_mut().enumerate() {
-                        let mut p = 0.0;
-                        for a in 0..3 {
-                            let Some(f) = faces[a] else { continue };
-                            let (lo, hi) = match high[a] {
-                                Some(up) => (f[i], up[i]),
-                                None => (f[i], f[i + 1]),
-                            };
-                            p += if into {
-                                dt * (lo.max(0.0) + (-hi).max(0.0)) / h[a]
+                    for (a, f) in faces.iter().enumerate() {
+                        let Some((lo, hi)) = f else { continue };
+                        for (i, p) in out.iter_mut().enumerate() {
+                            *p += if into {
+                                dt * (lo[i].max(0.0) + (-hi[i]).max(0.0)) / h[a]
                             } else {
-                                dt * ((-lo).max(0.0) + hi.max(0.0)) / h[a]
+                                dt * ((-lo[i]).max(0.0) + hi[i].max(0.0)) / h[a]
                             };
                         }
-                        *q = if p > 0.0 {
-                            (q.max(0.0) / p).min(1.0)
-                        } else {
-                            1.0
-                        };
                     }
                 };
-                let headroom = |j: isize, k: isize, out: &mut [f64], into: bool| {
+                // `out` holding `P` ← `R = min(1, max(Q, 0)/P)` (1 without flow), with
+                // `Q` the room below the upper (`into`) or above the lower bound.
+                let ratio = |j: isize, k: isize, out: &mut [f64], into: bool| {
                     let n = out.len();
                     let (l0, gx, gn) = (
                         l.line(0, j, k, n),
@@ -172,17 +159,23 @@ impl Limiter {
                         gmin.line(0, j, k, n),
                     );
                     let e = e1.map(|e| e.line(0, j, k, n));
-                    for (i, q) in out.iter_mut().enumerate() {
+                    for (i, r) in out.iter_mut().enumerate() {
                         let room = if into { gx[i] - l0[i] } else { l0[i] - gn[i] };
-                        *q = e.map_or(1.0, |e| e[i]) * room;
+                        let q = e.map_or(1.0, |e| e[i]) * room;
+                        let p = *r;
+                        *r = if p > 0.0 {
+                            (q.max(0.0) / p).min(1.0)
+                        } else {
+                            1.0
+                        };
                     }
                 };
                 self.rplus.par_rows_mut(|j, k, o| {
-                    headroom(j, k, o, true);
+                    inflow(j, k, o, true);
                     ratio(j, k, o, true);
                 });
                 self.rminus.par_rows_mut(|j, k, o| {
-                    headroom(j, k, o, false);
+                    inflow(j, k, o, false);
                     ratio(j, k, o, false);
                 });
             }

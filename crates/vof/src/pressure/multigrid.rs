@@ -231,18 +231,19 @@ fn restrict_conductance(fine: &Conductance, coarse: &mut Conductance) {
     fine.coarsen_into(coarse);
 }
 
-/// Child offsets along active axes.
+/// The coarse index of fine index `s` along an axis (halved when active).
 #[inline]
-fn coarse_index(fine: [usize; 3], active: [bool; 3]) -> [usize; 3] {
-    [0, 1, 2].map(|a| if active[a] { fine[a] / 2 } else { fine[a] })
+fn coarse(s: usize, active: bool) -> usize {
+    if active { s / 2 } else { s }
 }
 
 /// Coarse residual: `2^{-d}` times the sum of the children (the mean of the `2^d`
-/// children where all exist).
-fn restrict(fine: &Stencil, coarse: &Stencil, r: &[f64], out: &mut [f64]) {
+/// children where all exist), summed child by child in fine storage order.
+fn restrict(fine: &Stencil, coarse_level: &Stencil, r: &[f64], out: &mut [f64]) {
     let nf = fine.n;
-    let nc = coarse.n;
-    let children = fine.active.iter().filter(|&&a| a).count();
+    let nc = coarse_level.n;
+    let act = fine.active;
+    let children = act.iter().filter(|&&a| a).count();
     let w = 1.0 / (1usize << children) as f64;
     let cslab = nc[0] * nc[1];
     out.par_chunks_mut(cslab)
@@ -250,16 +251,27 @@ fn restrict(fine: &Stencil, coarse: &Stencil, r: &[f64], out: &mut [f64]) {
         .enumerate()
         .for_each(|(kc, os)| {
             os.fill(0.0);
-            let ks = if fine.active[2] {
+            let ks = if act[2] {
                 2 * kc..(2 * kc + 2).min(nf[2])
             } else {
                 kc..kc + 1
             };
             for k in ks {
                 for j in 0..nf[1] {
-                    for i in 0..nf[0] {
-                        let c = coarse_index([i, j, k], fine.active);
-                        os[c[0] + nc[0] * c[1]] += w * r[i + nf[0] * (j + nf[1] * k)];
+                    let start = nf[0] * (j + nf[1] * k);
+                    let rf = &r[start..start + nf[0]];
+                    let cj = coarse(j, act[1]);
+                    let oc = &mut os[nc[0] * cj..nc[0] * (cj + 1)];
+                    if act[0] {
+                        for (o, pair) in oc.iter_mut().zip(rf.chunks(2)) {
+                            for &v in pair {
+                                *o += w * v;
+                            }
+                        }
+                    } else {
+                        for (o, &v) in oc.iter_mut().zip(rf) {
+                            *o += w * v;
+                        }
                     }
                 }
             }
@@ -267,18 +279,28 @@ fn restrict(fine: &Stencil, coarse: &Stencil, r: &[f64], out: &mut [f64]) {
 }
 
 /// `x_fine += P x_coarse` (injection).
-fn prolong_add(fine: &Stencil, coarse: &Stencil, xc: &[f64], x: &mut [f64]) {
+fn prolong_add(fine: &Stencil, coarse_level: &Stencil, xc: &[f64], x: &mut [f64]) {
     let nf = fine.n;
-    let nc = coarse.n;
+    let nc = coarse_level.n;
+    let act = fine.active;
     let slab = nf[0] * nf[1];
     x.par_chunks_mut(slab)
         .with_min_len(min_slabs(slab))
         .enumerate()
         .for_each(|(k, xs)| {
-            for j in 0..nf[1] {
-                for i in 0..nf[0] {
-                    let c = coarse_index([i, j, k], fine.active);
-                    xs[i + nf[0] * j] += xc[c[0] + nc[0] * (c[1] + nc[1] * c[2])];
+            for (j, row) in xs.chunks_exact_mut(nf[0]).enumerate() {
+                let start = nc[0] * (coarse(j, act[1]) + nc[1] * coarse(k, act[2]));
+                let rc = &xc[start..start + nc[0]];
+                if act[0] {
+                    for (pair, &c) in row.chunks_mut(2).zip(rc) {
+                        for v in pair {
+                            *v += c;
+                        }
+                    }
+                } else {
+                    for (v, &c) in row.iter_mut().zip(rc) {
+                        *v += c;
+                    }
                 }
             }
         });
