@@ -343,12 +343,13 @@ impl<L: Location> Field<L> {
         }
     }
 
-    /// `fold` over the interior samples of each z-slab in parallel (each slab in
-    /// x-fastest order from `init`), the slab results in slab order.
-    fn par_slab_fold(
+    /// `fold` over the interior rows along x of each z-slab in parallel (each slab's
+    /// rows in order from `init`, `fold(acc, j, k, row)`), the slab results in slab
+    /// order.
+    fn par_slab_fold_rows(
         &self,
         init: Real,
-        fold: impl Fn(Real, [isize; 3], Real) -> Real + Sync,
+        fold: impl Fn(Real, isize, isize, &[Real]) -> Real + Sync,
     ) -> Vec<Real> {
         let (n, g, stride) = (self.n, self.g, self.stride);
         self.data
@@ -361,13 +362,35 @@ impl<L: Location> Field<L> {
                 let mut acc = init;
                 for j in 0..n[1] {
                     let row = (j + g[1]) * stride[1] + g[0];
-                    for (i, &v) in chunk[row..row + n[0]].iter().enumerate() {
-                        acc = fold(acc, [i as isize, j as isize, k], v);
-                    }
+                    acc = fold(acc, j as isize, k, &chunk[row..row + n[0]]);
                 }
                 acc
             })
             .collect()
+    }
+
+    /// `fold` over the interior samples of each z-slab in parallel (each slab in
+    /// x-fastest order from `init`), the slab results in slab order.
+    fn par_slab_fold(
+        &self,
+        init: Real,
+        fold: impl Fn(Real, [isize; 3], Real) -> Real + Sync,
+    ) -> Vec<Real> {
+        self.par_slab_fold_rows(init, |mut acc, j, k, row| {
+            for (i, &v) in row.iter().enumerate() {
+                acc = fold(acc, [i as isize, j, k], v);
+            }
+            acc
+        })
+    }
+
+    /// The largest of `f(j, k, row)` over the interior rows along x (`row` the row's
+    /// interior samples), in parallel over z-slabs (−∞ for an empty field; NaNs are
+    /// skipped, as `f64::max` does): for kernels that walk rows.
+    pub fn par_max_rows(&self, f: impl Fn(isize, isize, &[Real]) -> Real + Sync) -> Real {
+        self.par_slab_fold_rows(Real::NEG_INFINITY, |m, j, k, row| m.max(f(j, k, row)))
+            .into_iter()
+            .fold(Real::NEG_INFINITY, Real::max)
     }
 
     /// Deterministic parallel sum of `f([i, j, k], sample)` over interior samples:

@@ -43,16 +43,10 @@ impl<'a> View<'a> {
         self.d[self.index(i) as usize]
     }
 
-    /// The position of sample `i` in the storage, for [`View::get`].
+    /// The position of sample `i` in the storage.
     #[inline]
     pub(crate) fn index(&self, i: [isize; 3]) -> isize {
         self.o + i[0] * self.s[0] + i[1] * self.s[1] + i[2] * self.s[2]
-    }
-
-    /// The sample at storage position `p` (from [`View::index`] plus stride multiples).
-    #[inline]
-    pub(crate) fn get(&self, p: isize) -> f64 {
-        self.d[p as usize]
     }
 
     /// The `len` samples from `(d_x, j + d_y, k + d_z)` along x: the samples at offset
@@ -61,12 +55,6 @@ impl<'a> View<'a> {
     pub(crate) fn line(&self, d: [isize; 3], j: isize, k: isize, len: usize) -> &'a [f64] {
         let s = self.index([d[0], j + d[1], k + d[2]]) as usize;
         &self.d[s..s + len]
-    }
-
-    /// The storage stride along axis `a`.
-    #[inline]
-    pub(crate) fn stride(&self, a: usize) -> isize {
-        self.s[a]
     }
 }
 

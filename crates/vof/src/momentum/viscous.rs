@@ -21,7 +21,7 @@ pub fn viscous(u: &FaceVelocity, mu: &CellField, out: &mut FaceVelocity) {
     viscous_axis(u, mu, &mut out.z);
 }
 
-fn viscous_axis<L: FaceLocation>(u: &FaceVelocity, mu: &CellField, out: &mut Field<L>) {
+fn viscous_axis<'a, L: FaceLocation>(u: &'a FaceVelocity, mu: &'a CellField, out: &mut Field<L>) {
     let grid = u.grid().clone();
     let a = L::AXIS.index();
     if !grid.is_active(L::AXIS) {
@@ -33,45 +33,57 @@ fn viscous_axis<L: FaceLocation>(u: &FaceVelocity, mu: &CellField, out: &mut Fie
     let ua = comps[a];
     let h = grid.spacing();
     let active = Axis::ALL.map(|b| grid.is_active(b));
-    // Storage positions: every sample is at a fixed stride from the face's position in
-    // its own field (`u_a`, `u_b`, μ).
-    out.par_set_interior(|f| {
-        let pa = ua.index(f);
-        let pm = m.index(f);
-        let mut total = 0.0;
+    // Every sample is at a fixed offset from the face in its own field (`u_a`, `u_b`,
+    // μ): the kernel walks rows with a line per offset.
+    let off = |terms: &[(usize, isize)]| {
+        let mut d = [0; 3];
+        for &(ax, s) in terms {
+            d[ax] += s;
+        }
+        d
+    };
+    out.par_rows_mut(|j, k, o| {
+        let n = o.len();
+        let line = |v: View<'a>, d: [isize; 3]| v.line(d, j, k, n);
+        o.fill(0.0);
         for b in 0..3 {
             if !active[b] {
                 continue;
             }
             if b == a {
-                let (su, sm) = (ua.stride(a), m.stride(a));
-                let tau = |lo: isize| {
-                    let (pu, pc) = (pa + lo * su, pm + lo * sm);
-                    2.0 * m.get(pc) * (ua.get(pu + su) - ua.get(pu)) / h[a]
-                };
-                total += (tau(0) - tau(-1)) / h[a];
+                // τ_aa = 2μ ∂_a u_a at the cells f − e_a (lo = −1) and f (lo = 0).
+                let (u_m, u_0, u_p) = (
+                    line(ua, off(&[(a, -1)])),
+                    line(ua, [0; 3]),
+                    line(ua, off(&[(a, 1)])),
+                );
+                let (m_m, m_0) = (line(m, off(&[(a, -1)])), line(m, [0; 3]));
+                for (i, v) in o.iter_mut().enumerate() {
+                    let hi = 2.0 * m_0[i] * (u_p[i] - u_0[i]) / h[a];
+                    let lo = 2.0 * m_m[i] * (u_0[i] - u_m[i]) / h[a];
+                    *v += (hi - lo) / h[a];
+                }
             } else {
                 let ub = comps[b];
-                let pb = ub.index(f);
-                let (sub, sua) = (ua.stride(b), ub.stride(a));
-                let (smb, sma) = (m.stride(b), m.stride(a));
-                let sbb = ub.stride(b);
-                // Edge at b-face index f_b + lo (lo = 0: low edge, 1: high edge).
-                let tau = |lo: isize| {
-                    let e = pm + lo * smb;
-                    let below = e - smb;
-                    let mu_e =
-                        0.25 * (m.get(e) + m.get(below) + m.get(e - sma) + m.get(below - sma));
-                    let eu = pa + lo * sub;
-                    let dua = (ua.get(eu) - ua.get(eu - sub)) / h[b];
-                    let eb = pb + lo * sbb;
-                    let dub = (ub.get(eb) - ub.get(eb - sua)) / h[a];
-                    mu_e * (dua + dub)
-                };
-                total += (tau(1) - tau(0)) / h[b];
+                // Edges at b-face index f_b + lo, lo = 0 (low) and 1 (high): μ_e the
+                // mean of the four cells around the edge.
+                let mu =
+                    [-1, 0, 1].map(|s| (line(m, off(&[(b, s)])), line(m, off(&[(b, s), (a, -1)]))));
+                let u_a = [-1, 0, 1].map(|s| line(ua, off(&[(b, s)])));
+                let u_b =
+                    [0, 1].map(|s| (line(ub, off(&[(b, s)])), line(ub, off(&[(b, s), (a, -1)]))));
+                for (i, v) in o.iter_mut().enumerate() {
+                    let tau = |lo: usize| {
+                        let (e, below) = (mu[lo + 1], mu[lo]);
+                        let mu_e = 0.25 * (e.0[i] + below.0[i] + e.1[i] + below.1[i]);
+                        let dua = (u_a[lo + 1][i] - u_a[lo][i]) / h[b];
+                        let dub = (u_b[lo].0[i] - u_b[lo].1[i]) / h[a];
+                        mu_e * (dua + dub)
+                    };
+                    *v += (tau(1) - tau(0)) / h[b];
+                }
             }
         }
-        total
     });
 }
 
@@ -122,45 +134,62 @@ fn rate_axis<L: FaceLocation>(mu: &CellField, isr: &FaceVelocity, rho: &Field<L>
     let r = [View::new(&isr.x), View::new(&isr.y), View::new(&isr.z)];
     let h = grid.spacing();
     let active = Axis::ALL.map(|b| grid.is_active(b));
-    rho.par_max(|f, rho_f| {
-        let (pa, sra) = (r[a].index(f), r[a].stride(a));
-        let sqrt_f = 1.0 / r[a].get(pa);
-        // √(ρ_f/ρ_g) of the sample at storage position `p` of component `c`.
-        let weight = |c: usize, p: isize| {
-            let w = r[c].get(p);
-            if w > 0.0 { sqrt_f * w } else { 1.0 }
-        };
-        let (pm, sma) = (m.index(f), m.stride(a));
-        // Normal stress: 2μ/h_a² to the neighbours along a, through the two cells.
-        let (mu_lo, mu_hi) = (m.get(pm - sma), m.get(pm));
-        let na = 2.0 / (h[a] * h[a]);
-        let mut diag = na * (mu_lo + mu_hi);
-        let mut off = na * (mu_lo * weight(a, pa - sra) + mu_hi * weight(a, pa + sra));
-        for b in 0..3 {
-            if b == a || !active[b] {
-                continue;
-            }
-            let smb = m.stride(b);
-            let edge = |lo: isize| {
-                let e = pm + lo * smb;
-                let below = e - smb;
-                0.25 * (m.get(e) + m.get(below) + m.get(e - sma) + m.get(below - sma))
-            };
-            let (e_lo, e_hi) = (edge(0), edge(1));
-            let nb = 1.0 / (h[b] * h[b]);
-            let srb = r[a].stride(b);
-            // Shear of u_a along b: the neighbours of f across its two b-edges.
-            diag += nb * (e_lo + e_hi);
-            off += nb * (e_lo * weight(a, pa - srb) + e_hi * weight(a, pa + srb));
-            // Cross coupling to u_b on the four b-faces around those edges.
-            let (pb, sbb, sba) = (r[b].index(f), r[b].stride(b), r[b].stride(a));
-            let nab = 1.0 / (h[a] * h[b]);
-            for (lo, mu_e) in [(0, e_lo), (1, e_hi)] {
-                let q = pb + lo * sbb;
-                off += nab * mu_e * (weight(b, q) + weight(b, q - sba));
-            }
+    let off = |terms: &[(usize, isize)]| {
+        let mut d = [0; 3];
+        for &(ax, s) in terms {
+            d[ax] += s;
         }
-        (diag + off) / rho_f
+        d
+    };
+    rho.par_max_rows(|j, k, rho_f| {
+        let n = rho_f.len();
+        let ln = |c: usize, d: [isize; 3]| r[c].line(d, j, k, n);
+        let lm = |d: [isize; 3]| m.line(d, j, k, n);
+        let r_f = ln(a, [0; 3]);
+        let (r_lo, r_hi) = (ln(a, off(&[(a, -1)])), ln(a, off(&[(a, 1)])));
+        let (mu_lo, mu_hi) = (lm(off(&[(a, -1)])), lm([0; 3]));
+        // Per transverse axis b: the four cells around each of the two b-edges, u_a's
+        // neighbours across them and the four b-faces around them.
+        let across = [0, 1, 2].map(|b| {
+            (b != a && active[b]).then(|| {
+                (
+                    [-1, 0, 1].map(|s| (lm(off(&[(b, s)])), lm(off(&[(b, s), (a, -1)])))),
+                    (ln(a, off(&[(b, -1)])), ln(a, off(&[(b, 1)]))),
+                    [0, 1].map(|s| (ln(b, off(&[(b, s)])), ln(b, off(&[(b, s), (a, -1)])))),
+                )
+            })
+        });
+        let na = 2.0 / (h[a] * h[a]);
+        let mut best = f64::NEG_INFINITY;
+        for i in 0..n {
+            let sqrt_f = 1.0 / r_f[i];
+            // √(ρ_f/ρ_g) of a sample holding 1/√ρ_g (1 where it holds none).
+            let weight = |w: f64| if w > 0.0 { sqrt_f * w } else { 1.0 };
+            // Normal stress: 2μ/h_a² to the neighbours along a, through the two cells.
+            let mut diag = na * (mu_lo[i] + mu_hi[i]);
+            let mut offd = na * (mu_lo[i] * weight(r_lo[i]) + mu_hi[i] * weight(r_hi[i]));
+            for (b, t) in across.iter().enumerate() {
+                let Some((cells, (ra_lo, ra_hi), faces)) = t else {
+                    continue;
+                };
+                let edge = |lo: usize| {
+                    let (e, below) = (cells[lo + 1], cells[lo]);
+                    0.25 * (e.0[i] + below.0[i] + e.1[i] + below.1[i])
+                };
+                let (e_lo, e_hi) = (edge(0), edge(1));
+                let nb = 1.0 / (h[b] * h[b]);
+                // Shear of u_a along b: the neighbours of f across its two b-edges.
+                diag += nb * (e_lo + e_hi);
+                offd += nb * (e_lo * weight(ra_lo[i]) + e_hi * weight(ra_hi[i]));
+                // Cross coupling to u_b on the four b-faces around those edges.
+                let nab = 1.0 / (h[a] * h[b]);
+                for (lo, mu_e) in [(0, e_lo), (1, e_hi)] {
+                    offd += nab * mu_e * (weight(faces[lo].0[i]) + weight(faces[lo].1[i]));
+                }
+            }
+            best = best.max((diag + offd) / rho_f[i]);
+        }
+        best
     })
     .max(0.0)
 }
