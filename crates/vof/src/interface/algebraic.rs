@@ -115,15 +115,21 @@ impl AlgebraicScheme {
         t: f64,
     ) -> Result<(), FlowError> {
         let h = self.grid.spacing();
-        let g = View::new(gamma);
         for axis in Axis::ALL {
             let a = axis.index();
             let active = self.grid.is_active(axis);
-            self.grad[a].par_set_interior(|c| {
-                if active {
-                    (g.at(shift(c, a, 1)) - g.at(shift(c, a, -1))) / (2.0 * h[a])
-                } else {
-                    0.0
+            self.grad[a].par_rows_mut(|j, k, o| {
+                if !active {
+                    o.fill(0.0);
+                    return;
+                }
+                let n = o.len();
+                let (lo, hi) = (
+                    gamma.line_shifted(axis, -1, j, k, n),
+                    gamma.line_shifted(axis, 1, j, k, n),
+                );
+                for (i, v) in o.iter_mut().enumerate() {
+                    *v = (hi[i] - lo[i]) / (2.0 * h[a]);
                 }
             });
             // Zero-gradient ghosts (periodic sides copy): only the periodic face 0 reads
@@ -139,11 +145,7 @@ impl AlgebraicScheme {
         }
         let hbar = if count > 0.0 { sum / count } else { 1.0 };
         let delta = 1e-8 / hbar;
-        let grads = [
-            View::new(&self.grad[0]),
-            View::new(&self.grad[1]),
-            View::new(&self.grad[2]),
-        ];
+        let grads = [&self.grad[0], &self.grad[1], &self.grad[2]];
         normal_axis(&grads, delta, &mut self.normal.x);
         normal_axis(&grads, delta, &mut self.normal.y);
         normal_axis(&grads, delta, &mut self.normal.z);
@@ -151,23 +153,27 @@ impl AlgebraicScheme {
     }
 }
 
-fn normal_axis<L: FaceLocation>(grads: &[View<'_>; 3], delta: f64, out: &mut Field<L>) {
-    let a = L::AXIS.index();
-    if !out.grid().is_active(L::AXIS) {
-        out.par_set_interior(|_| 0.0);
+fn normal_axis<L: FaceLocation>(grads: &[&CellField; 3], delta: f64, out: &mut Field<L>) {
+    let axis = L::AXIS;
+    let a = axis.index();
+    if !out.grid().is_active(axis) {
+        out.par_rows_mut(|_, _, o| o.fill(0.0));
         return;
     }
-    out.par_set_interior(|f| {
-        let lo = shift(f, a, -1);
-        let gf = [0, 1, 2].map(|b| 0.5 * (grads[b].at(lo) + grads[b].at(f)));
-        let norm = (gf[0] * gf[0] + gf[1] * gf[1] + gf[2] * gf[2]).sqrt();
-        gf[a] / (norm + delta)
+    out.par_rows_mut(|j, k, o| {
+        let n = o.len();
+        let l = grads.map(|g| (g.line_shifted(axis, -1, j, k, n), g.line(0, j, k, n)));
+        for (i, v) in o.iter_mut().enumerate() {
+            let gf = l.map(|(lo, hi)| 0.5 * (lo[i] + hi[i]));
+            let norm = (gf[0] * gf[0] + gf[1] * gf[1] + gf[2] * gf[2]).sqrt();
+            *v = gf[a] / (norm + delta);
+        }
     });
 }
 
 /// Inputs of the face flux of one axis.
 struct FluxInputs<'a> {
-    gamma: View<'a>,
+    gamma: &'a CellField,
     boundaries: &'a Boundaries,
     c_gamma: f64,
     phi_max: f64,
@@ -195,11 +201,9 @@ fn fluxes_axis<L: FaceLocation>(
     let periodic = input.boundaries.is_periodic_axis(axis);
     let [ub, vb] = axis.others();
     let g = input.gamma;
-    let boundary = |f: [isize; 3]| -> Option<f64> {
+    // The flux of a boundary face (not periodic): upwind with the inflow γ.
+    let boundary = |f: [isize; 3]| -> f64 {
         let s = f[a];
-        if periodic || (s > 0 && s < n) {
-            return None;
-        }
         let side = Side::new(axis, s == n);
         let t = [f[ub.index()] as usize, f[vb.index()] as usize];
         let kind = input.boundaries.kind_at(side, t);
@@ -207,45 +211,73 @@ fn fluxes_axis<L: FaceLocation>(
         let p = phi.get(f[0], f[1], f[2]);
         // Outflow: outward flux (sign of the side).
         let outflow = p * side.outward_sign() >= 0.0;
+        let gi = g.get(inside[0], inside[1], inside[2]);
         let gb = if outflow {
-            g.at(inside)
+            gi
         } else {
-            boundary_liquid_fraction(kind, g.at(inside))
+            boundary_liquid_fraction(kind, gi)
         };
-        Some(p * gb)
+        p * gb
     };
-    low.par_set_interior(|f| {
-        if let Some(b) = boundary(f) {
-            return b;
+    // The boundary faces of row (j, k) (those with index 0 or n along the axis), as a
+    // range of the row's samples.
+    let boundary_faces = |j: isize, k: isize, len: usize| -> [std::ops::Range<usize>; 2] {
+        if periodic {
+            return [0..0, 0..0];
         }
-        let p = phi.get(f[0], f[1], f[2]);
-        if p >= 0.0 {
-            p * g.at(shift(f, a, -1))
-        } else {
-            p * g.at(f)
+        match a {
+            0 => [0..1, len - 1..len],
+            _ => {
+                let s = if a == 1 { j } else { k };
+                if s == 0 || s == n {
+                    [0..len, 0..0]
+                } else {
+                    [0..0, 0..0]
+                }
+            }
+        }
+    };
+    low.par_rows_mut(|j, k, o| {
+        let len = o.len();
+        let p = phi.line(0, j, k, len);
+        let (up, down) = (g.line_shifted(axis, -1, j, k, len), g.line(0, j, k, len));
+        for (i, v) in o.iter_mut().enumerate() {
+            *v = if p[i] >= 0.0 {
+                p[i] * up[i]
+            } else {
+                p[i] * down[i]
+            };
+        }
+        for i in boundary_faces(j, k, len).into_iter().flatten() {
+            o[i] = boundary([i as isize, j, k]);
         }
     });
     let vl = AdvectionScheme::VanLeer;
-    anti.par_set_interior(|f| {
-        if boundary(f).is_some() {
-            return 0.0;
+    anti.par_rows_mut(|j, k, o| {
+        let len = o.len();
+        let p = phi.line(0, j, k, len);
+        let nl = normal.line(0, j, k, len);
+        let q = [-2, -1, 0, 1].map(|m| g.line_shifted(axis, m, j, k, len));
+        for (i, v) in o.iter_mut().enumerate() {
+            let p = p[i];
+            let q = q.map(|l| l[i]);
+            let (gf, gup) = if p >= 0.0 {
+                (vl.reconstruct(q[0], q[1], q[2]), q[1])
+            } else {
+                (vl.reconstruct(q[3], q[2], q[1]), q[2])
+            };
+            let pr = (input.c_gamma * p.abs()).min(input.phi_max) * nl[i];
+            let (cu, cd) = if pr >= 0.0 {
+                (q[1], q[2])
+            } else {
+                (q[2], q[1])
+            };
+            let compression = pr * cu * (1.0 - cd);
+            *v = p * (gf - gup) + compression;
         }
-        let [i, j, k] = f;
-        let p = phi.get(i, j, k);
-        let q = [-2, -1, 0, 1].map(|m| g.at(shift(f, a, m)));
-        let (gf, gup) = if p >= 0.0 {
-            (vl.reconstruct(q[0], q[1], q[2]), q[1])
-        } else {
-            (vl.reconstruct(q[3], q[2], q[1]), q[2])
-        };
-        let pr = (input.c_gamma * p.abs()).min(input.phi_max) * normal.get(i, j, k);
-        let (cu, cd) = if pr >= 0.0 {
-            (q[1], q[2])
-        } else {
-            (q[2], q[1])
-        };
-        let compression = pr * cu * (1.0 - cd);
-        p * (gf - gup) + compression
+        for i in boundary_faces(j, k, len).into_iter().flatten() {
+            o[i] = 0.0;
+        }
     });
 }
 
@@ -272,7 +304,7 @@ impl InterfaceScheme for AlgebraicScheme {
             .max(phi.y.interior_max_abs())
             .max(phi.z.interior_max_abs());
         let fi = FluxInputs {
-            gamma: View::new(gamma),
+            gamma,
             boundaries: input.boundaries,
             c_gamma: self.params.c_gamma,
             phi_max,
