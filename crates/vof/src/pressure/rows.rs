@@ -121,8 +121,8 @@ impl<'a> Row<'a> {
         }
     }
 
-    /// Calls `out(i, (A x)_i)` for every cell of `row`, with `d` the diagonal.
-    pub fn product(&self, row: &[f64], d: &[f64], out: impl FnMut(usize, f64)) {
+    /// Writes `(A x)_i` of every cell of `row` into `out`, with `d` the diagonal.
+    pub fn product(&self, row: &[f64], d: &[f64], out: &mut [f64]) {
         match self.m {
             0 => self.product_m::<0>(row, d, out),
             1 => self.product_m::<1>(row, d, out),
@@ -131,18 +131,18 @@ impl<'a> Row<'a> {
     }
 
     #[inline(always)]
-    fn product_m<const M: usize>(&self, row: &[f64], d: &[f64], mut out: impl FnMut(usize, f64)) {
+    fn product_m<const M: usize>(&self, row: &[f64], d: &[f64], out: &mut [f64]) {
         let n = row.len();
         let r = self.cut(n);
-        let d = &d[..n];
-        out(0, d[0] * row[0] - r.with_across::<M>(r.x_end(row, 0), 0));
+        let (d, out) = (&d[..n], &mut out[..n]);
+        out[0] = d[0] * row[0] - r.with_across::<M>(r.x_end(row, 0), 0);
         for i in 1..n.saturating_sub(1) {
             let s = r.with_across::<M>(r.wl[i] * row[i - 1] + r.wh[i] * row[i + 1], i);
-            out(i, d[i] * row[i] - s);
+            out[i] = d[i] * row[i] - s;
         }
         if n > 1 {
             let l = n - 1;
-            out(l, d[l] * row[l] - r.with_across::<M>(r.x_end(row, l), l));
+            out[l] = d[l] * row[l] - r.with_across::<M>(r.x_end(row, l), l);
         }
     }
 }

@@ -329,17 +329,17 @@ impl Stencil {
 
     /// `y = A x`, in parallel over z-slabs.
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
-        self.rows(x, y, |_, ax| ax);
+        self.rows(x, y, None);
     }
 
     /// `y = b − A x`, in parallel over z-slabs.
     pub fn residual(&self, b: &[f64], x: &[f64], y: &mut [f64]) {
-        self.rows(x, y, |cell, ax| b[cell] - ax);
+        self.rows(x, y, Some(b));
     }
 
-    /// `y[cell] = f(cell, (A x)[cell])` for every cell, in parallel over z-slabs: the
-    /// one row loop behind [`Self::apply`] and [`Self::residual`].
-    fn rows(&self, x: &[f64], y: &mut [f64], f: impl Fn(usize, f64) -> f64 + Sync) {
+    /// `y = A x`, or `y = b − A x` with `b`, in parallel over z-slabs: the one row loop
+    /// behind [`Self::apply`] and [`Self::residual`].
+    fn rows(&self, x: &[f64], y: &mut [f64], b: Option<&[f64]>) {
         let n = self.n;
         let slab = n[0] * n[1];
         y.par_chunks_mut(slab)
@@ -353,9 +353,12 @@ impl Stencil {
                         &x[s..s + n[0]]
                     };
                     let row = self.row(start, j, k, at);
-                    row.product(&x[start..start + n[0]], &self.diag[start..], |i, ax| {
-                        yr[i] = f(start + i, ax);
-                    });
+                    row.product(&x[start..start + n[0]], &self.diag[start..], yr);
+                    if let Some(b) = b {
+                        for (y, &b) in yr.iter_mut().zip(&b[start..start + n[0]]) {
+                            *y = b - *y;
+                        }
+                    }
                 }
             });
     }
