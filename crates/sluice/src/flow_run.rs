@@ -25,7 +25,7 @@ use std::time::Instant;
 
 /// Columns of the fluid diagnostics CSV, with units. `curvature_fallback` is the
 /// fraction of interface cells whose height-function curvature came from their
-/// neighbours or CSF rather than their own heights (0 without height functions): a
+/// neighbours, a surface fit or CSF rather than their own heights (0 without height functions): a
 /// value that climbs towards 1 marks an interface breaking up below the grid scale.
 pub const FLOW_DIAGNOSTICS: [(&str, &str); 9] = [
     ("t", "s"),
@@ -572,7 +572,8 @@ impl FlowSimulation {
             .surface_force()
             .and_then(|f| f.height_stats())
             .map_or(0.0, |s| {
-                (s.neighbour_mean + s.csf_fallback) as f64 / s.interface_cells.max(1) as f64
+                (s.neighbour_mean + s.surface_fit + s.csf_fallback) as f64
+                    / s.interface_cells.max(1) as f64
             });
         self.diagnostics.append(&[
             t,

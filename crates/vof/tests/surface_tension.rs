@@ -309,6 +309,92 @@ fn height_function_curvature_of_a_sphere() {
     }
 }
 
+/// Cell fractions of a cylinder along y (a liquid thread) of radius `r` through
+/// `(c₀, ·, c₁)`.
+fn thread_fractions(g: &Grid, c: [f64; 2], r: f64) -> CellField {
+    let h = g.spacing();
+    let o = g.origin();
+    let mut f = CellField::zeros(g);
+    f.par_set_interior(|[i, _, k]| {
+        let x0 = o[0] + i as f64 * h[0];
+        let z0 = o[2] + k as f64 * h[2];
+        disc_area(c, r, [x0, x0 + h[0]], [z0, z0 + h[2]]) / (h[0] * h[2])
+    });
+    f
+}
+
+/// Interfaces under-resolved all around (R ≲ 2h), where no cell of the block has
+/// consistent heights: the curvature fitted to the PLIC fragments (a paraboloid or a
+/// sphere, whichever fits better) against CSF's. Measured r.m.s. relative errors, fit
+/// and CSF: circle R/h = 1 0.044 and 0.76; sphere R/h = 1.5 0.092 and 0.35, R/h = 2
+/// 0.047 and 0.24; thread R/h = 1.5 0.24 and 0.32, R/h = 2 0.17 and 0.26. The bounds
+/// (half CSF's error for round drops, 0.85 of it for threads) fail if either fit is
+/// dropped: the paraboloid alone gives 0.51 on the R/h = 1.5 sphere, the sphere alone
+/// 0.84 on the R/h = 1.5 thread.
+#[test]
+fn height_function_fallback_on_under_resolved_interfaces() {
+    let (cx, cy, cz) = (0.51, 0.47, 0.487);
+    let flat = Grid::from_extent([0.0; 3], [1.0, 0.1, 1.0], [16, 1, 16]).unwrap();
+    let cube = Grid::from_extent([0.0; 3], [1.0; 3], [12; 3]).unwrap();
+    let h = 1.0 / 12.0;
+    let cases = [
+        (
+            "circle R/h = 1",
+            flat.clone(),
+            disc_fractions(&flat, [cx, cz], 1.0 / 16.0),
+            16.0,
+            0.5,
+        ),
+        (
+            "sphere R/h = 1.5",
+            cube.clone(),
+            sphere_fractions(&cube, [cx, cy, cz], 1.5 * h, 64),
+            2.0 / (1.5 * h),
+            0.5,
+        ),
+        (
+            "sphere R/h = 2",
+            cube.clone(),
+            sphere_fractions(&cube, [cx, cy, cz], 2.0 * h, 64),
+            2.0 / (2.0 * h),
+            0.5,
+        ),
+        (
+            "thread R/h = 1.5",
+            cube.clone(),
+            thread_fractions(&cube, [cx, cz], 1.5 * h),
+            1.0 / (1.5 * h),
+            0.85,
+        ),
+        (
+            "thread R/h = 2",
+            cube.clone(),
+            thread_fractions(&cube, [cx, cz], 2.0 * h),
+            1.0 / (2.0 * h),
+            0.85,
+        ),
+    ];
+    for (name, g, gamma, exact, ratio) in cases {
+        let b = Boundaries::walls(&g);
+        let mut hf = HeightCurvature::new(&g);
+        let [e_fit, ..] = curvature_errors(&gamma, hf.compute(&gamma, &b, 0.0).unwrap(), exact);
+        let stats = hf.stats();
+        let mut csf = CsfCurvature::new(&g);
+        let [e_csf, ..] = curvature_errors(&gamma, csf.compute(&gamma, &b, 0.0, 4).unwrap(), exact);
+        println!("{name}: r.m.s. error fit {e_fit:.3e}, CSF {e_csf:.3e}; {stats:?}");
+        assert!(
+            stats.surface_fit * 2 > stats.interface_cells,
+            "{name}: only {} of {} cells fitted",
+            stats.surface_fit,
+            stats.interface_cells
+        );
+        assert!(
+            e_fit < ratio * e_csf,
+            "{name}: fit {e_fit:e} against CSF {e_csf:e}"
+        );
+    }
+}
+
 /// Basilisk's spurious-currents drop (Popinet 2009): D = 0.8 in the unit square, ρ = 1
 /// in both phases, σ = 1, La = σρD/μ² = 12 000, here 32² cells (D/h = 25.6), walls.
 fn drop_model(curvature: CurvatureMethod, n: usize) -> (TwoPhaseModel, Grid, f64) {

@@ -39,10 +39,12 @@
 //! Fallback where the heights are not defined (a column is not consistent within 5
 //! cells, e.g. under-resolved interfaces with `R ≲ 2h`, or near corners of the normal):
 //! first the other active axes in decreasing order of `|n_a|` (Popinet 2009, § 3.3);
-//! then — instead of Popinet's paraboloid fit, not implemented — the mean curvature of
-//! the cells of the 3×3(×3) block around it that have heights, or of the 5×5(×5) block
-//! where none in the smaller one has; where none has, the CSF curvature of that cell
-//! ([`super::CsfCurvature`], 4 passes of 1-2-1 smoothing).
+//! then the mean curvature of the cells of the 3×3(×3) block around it that have
+//! heights, or of the 5×5(×5) block where none in the smaller one has; where none has
+//! (an interface under-resolved all around, `R ≲ 2h`), a paraboloid or sphere fitted to
+//! the PLIC fragments of the 3×3(×3) block (`fit`, Popinet 2009, § 3.3); where neither
+//! fit is defined, the CSF curvature of that cell ([`super::CsfCurvature`], 4 passes of
+//! 1-2-1 smoothing).
 //! In 3-D the cells that need it are the corner cells with a small γ where a
 //! neighbouring column misses the drop (1–10 % of the interface cells at R/h = 16–8);
 //! in 2-D none at R/h ≥ 8. [`HeightStats`] counts how many cells took each route.
@@ -68,6 +70,7 @@ use sluice_mesh::{
 
 use super::ContactAngles;
 use super::curvature::CsfCurvature;
+use super::fit;
 
 /// `γ` in `(ε, 1 − ε)` marks an interface cell; `γ ≤ ε` is empty, `γ ≥ 1 − ε` full.
 pub const INTERFACE_TOLERANCE: f64 = 1e-6;
@@ -98,9 +101,14 @@ pub struct HeightStats {
     /// Cells that took the heights of another axis.
     pub other_axis: usize,
     /// Cells without heights on any axis that took the mean of their neighbours with
-    /// heights (3×3(×3) block).
+    /// heights (3×3(×3) block, then 5×5(×5)).
     pub neighbour_mean: usize,
-    /// Cells without heights and without neighbours with heights: the CSF value.
+    /// Cells without heights on any axis or in their 5×5(×5) block whose curvature came
+    /// from a paraboloid or sphere fitted to the interface fragments of the 3×3(×3)
+    /// block.
+    pub surface_fit: usize,
+    /// Cells without heights, without neighbours with heights and without a fit: the
+    /// CSF value.
     pub csf_fallback: usize,
 }
 
@@ -124,6 +132,7 @@ const DOMINANT: u8 = 1;
 const OTHER: u8 = 2;
 const FAILED: u8 = 3;
 const NEIGHBOURS: u8 = 4;
+const FITTED: u8 = 5;
 
 impl HeightCurvature {
     /// Work fields for `grid`, with neutral (90°) walls.
@@ -205,7 +214,8 @@ impl HeightCurvature {
             stats.interface_cells += 1;
         }
         if stats.csf_fallback > 0 {
-            // Mean of the neighbours with heights (3×3(×3) block), else CSF.
+            // The mean of the neighbours with heights (3×3(×3) block, then 5×5(×5)),
+            // else a surface fitted to the fragments, else CSF.
             let n = grid.cells();
             let mut csf: Option<&CellField> = None;
             for l in 0..self.route.len() {
@@ -213,6 +223,7 @@ impl HeightCurvature {
                     continue;
                 }
                 let [i, j, k] = grid.ijk(l);
+
                 let (mut sum, mut count) = (0.0, 0.0);
                 for reach in 1..=NEIGHBOUR_REACH {
                     let span = |a: usize, c: usize| {
@@ -240,6 +251,11 @@ impl HeightCurvature {
                 if count > 0.0 {
                     self.route[l] = (sum / count, NEIGHBOURS);
                     stats.neighbour_mean += 1;
+                    stats.csf_fallback -= 1;
+                } else if let Some(kappa) = fit::curvature(g, [i as isize, j as isize, k as isize])
+                {
+                    self.route[l] = (kappa, FITTED);
+                    stats.surface_fit += 1;
                     stats.csf_fallback -= 1;
                 } else {
                     let field = match csf {
@@ -304,7 +320,7 @@ impl HeightCurvature {
 
 /// γ at `c`, indices clamped to the storage (beyond the ghosts: the outermost ghost).
 #[inline]
-fn gamma_at(g: &CellField, mut c: [isize; 3]) -> f64 {
+pub(crate) fn gamma_at(g: &CellField, mut c: [isize; 3]) -> f64 {
     for a in Axis::ALL {
         let r = g.extended(a);
         c[a.index()] = c[a.index()].clamp(r.start, r.end - 1);

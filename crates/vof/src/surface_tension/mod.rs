@@ -25,6 +25,7 @@
 
 pub mod contact;
 pub mod curvature;
+mod fit;
 pub mod height;
 
 use sluice_mesh::{
