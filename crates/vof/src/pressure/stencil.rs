@@ -397,14 +397,15 @@ impl Stencil {
 
     /// One red–black Gauss–Seidel half sweep over the cells of `colour` (`(i+j+k) % 2`).
     /// A cell's update reads only cells of the other colour, so updating in place gives
-    /// the same values in any order: on one thread (or a grid of one parallel task) the
+    /// the same values in any order: on one thread (or a grid of fewer than two parallel
+    /// tasks) the
     /// sweep runs in place; otherwise each slab is copied to `tmp`, relaxed there from
     /// the neighbours in `x`, and copied back. The result is the same for any thread
     /// count.
     pub fn gauss_seidel_colour(&self, b: &[f64], x: &mut [f64], tmp: &mut [f64], colour: usize) {
         let n = self.n;
         let slab = n[0] * n[1];
-        if rayon::current_num_threads() == 1 || n[2] <= min_slabs(slab) {
+        if rayon::current_num_threads() == 1 || n[2] < 2 * min_slabs(slab) {
             for k in 0..n[2] {
                 for j in 0..n[1] {
                     self.relax_in_place(b, x, n[0] * j + slab * k, j, k, colour);
@@ -434,7 +435,10 @@ impl Stencil {
                     }
                 });
         }
-        x.copy_from_slice(tmp);
+        x.par_chunks_mut(slab)
+            .zip(tmp.par_chunks(slab))
+            .with_min_len(min_slabs(slab))
+            .for_each(|(xs, ts)| xs.copy_from_slice(ts));
     }
 
     /// Calls `f(row, col, value)` for the diagonal then the neighbours of every cell, in
