@@ -92,14 +92,28 @@ impl PoissonOperator {
         let [ub, vb] = axis.others();
         let inv_h2 = 1.0 / (self.grid.h(axis) * self.grid.h(axis));
         let out = &mut self.conductance.beta[a];
-        for ijk in self.grid.face_indices(axis) {
+        let d = Conductance::face_dims(n, a);
+        // Interior rows copied whole; the boundary faces (index 0 and n along the axis,
+        // unless periodic) then take their patch's rule.
+        for k in 0..d[2] {
+            for j in 0..d[1] {
+                let f = Conductance::face(n, a, [0, j, k]);
+                out[f..f + d[0]].copy_from_slice(beta.line(0, j as isize, k as isize, d[0]));
+            }
+        }
+        if periodic {
+            return;
+        }
+        let (ui, vi) = (ub.index(), vb.index());
+        let planes = (0..n[ui]).flat_map(|u| (0..n[vi]).map(move |v| (u, v)));
+        for (s, (u, v)) in [0, n[a]]
+            .into_iter()
+            .flat_map(|s| planes.clone().map(move |t| (s, t)))
+        {
+            let mut ijk = [0; 3];
+            (ijk[a], ijk[ui], ijk[vi]) = (s, u, v);
             let value = beta.get(ijk[0] as isize, ijk[1] as isize, ijk[2] as isize);
             let f = Conductance::face(n, a, ijk);
-            let s = ijk[a];
-            if periodic || (s > 0 && s < n[a]) {
-                out[f] = value;
-                continue;
-            }
             let side = Side::new(axis, s == n[a]);
             let kind = boundaries.kind_at(side, [ijk[ub.index()], ijk[vb.index()]]);
             match pressure_bc(kind, side, t) {

@@ -211,22 +211,36 @@ impl Stencil {
             }
             let inv_h2 = 1.0 / (c.h[a] * c.h[a]);
             let periodic = self.periodic[a];
+            let beta = &c.beta[a];
             for k in 0..n[2] {
                 for j in 0..n[1] {
+                    let start = n[0] * (j + n[1] * k);
+                    let s = [0, j, k][a];
+                    // The row's low faces, and its high faces (the first face of the
+                    // line again across a periodic end).
+                    let f_lo = Conductance::face(n, a, [0, j, k]);
+                    let lo_faces = &beta[f_lo..f_lo + n[0]];
+                    let hi_faces = if a == 0 {
+                        &beta[f_lo + 1..f_lo + 1 + n[0]]
+                    } else {
+                        let mut up = [0, j, k];
+                        up[a] = if periodic && s + 1 == n[a] { 0 } else { s + 1 };
+                        let f = Conductance::face(n, a, up);
+                        &beta[f..f + n[0]]
+                    };
+                    let lo_w = &mut self.lo[a][start..start + n[0]];
+                    let hi_w = &mut self.hi[a][start..start + n[0]];
+                    let diag = &mut self.diag[start..start + n[0]];
                     for i in 0..n[0] {
-                        let ijk = [i, j, k];
-                        let cell = i + n[0] * (j + n[1] * k);
-                        let mut up = ijk;
-                        up[a] += 1;
-                        let blo = c.beta[a][Conductance::face(n, a, ijk)];
-                        let mut bhi = c.beta[a][Conductance::face(n, a, up)];
-                        if periodic && up[a] == n[a] {
-                            let mut zero = ijk;
-                            zero[a] = 0;
-                            bhi = c.beta[a][Conductance::face(n, a, zero)];
-                        }
-                        let boundary_lo = ijk[a] == 0 && !periodic;
-                        let boundary_hi = up[a] == n[a] && !periodic;
+                        let pos = if a == 0 { i } else { s };
+                        let blo = lo_faces[i];
+                        let bhi = if a == 0 && periodic && i + 1 == n[0] {
+                            lo_faces[0]
+                        } else {
+                            hi_faces[i]
+                        };
+                        let boundary_lo = pos == 0 && !periodic;
+                        let boundary_hi = pos + 1 == n[a] && !periodic;
                         let (wl, dl) = if boundary_lo {
                             (0.0, 2.0 * blo * inv_h2)
                         } else {
@@ -240,9 +254,9 @@ impl Stencil {
                         if (boundary_lo && blo != 0.0) || (boundary_hi && bhi != 0.0) {
                             closed = false;
                         }
-                        self.lo[a][cell] = wl;
-                        self.hi[a][cell] = wh;
-                        self.diag[cell] += dl + dh;
+                        lo_w[i] = wl;
+                        hi_w[i] = wh;
+                        diag[i] += dl + dh;
                     }
                 }
             }
