@@ -66,7 +66,8 @@ fn disc_area(c: [f64; 2], r: f64, [x0, x1]: [f64; 2], [z0, z1]: [f64; 2]) -> f64
     area
 }
 
-/// Cell fractions of a disc on an x–z grid (y flat).
+/// Cell fractions of a disc on an x–z grid (y flat), or of a cylinder along y (a
+/// liquid thread) on a 3-D grid.
 fn disc_fractions(g: &Grid, c: [f64; 2], r: f64) -> CellField {
     let h = g.spacing();
     let o = g.origin();
@@ -309,20 +310,6 @@ fn height_function_curvature_of_a_sphere() {
     }
 }
 
-/// Cell fractions of a cylinder along y (a liquid thread) of radius `r` through
-/// `(c₀, ·, c₁)`.
-fn thread_fractions(g: &Grid, c: [f64; 2], r: f64) -> CellField {
-    let h = g.spacing();
-    let o = g.origin();
-    let mut f = CellField::zeros(g);
-    f.par_set_interior(|[i, _, k]| {
-        let x0 = o[0] + i as f64 * h[0];
-        let z0 = o[2] + k as f64 * h[2];
-        disc_area(c, r, [x0, x0 + h[0]], [z0, z0 + h[2]]) / (h[0] * h[2])
-    });
-    f
-}
-
 /// Interfaces under-resolved all around (R ≲ 2h), where no cell of the block has
 /// consistent heights: the curvature fitted to the PLIC fragments (a paraboloid or a
 /// sphere, whichever fits better) against CSF's. Measured r.m.s. relative errors, fit
@@ -362,14 +349,14 @@ fn height_function_fallback_on_under_resolved_interfaces() {
         (
             "thread R/h = 1.5",
             cube.clone(),
-            thread_fractions(&cube, [cx, cz], 1.5 * h),
+            disc_fractions(&cube, [cx, cz], 1.5 * h),
             1.0 / (1.5 * h),
             0.85,
         ),
         (
             "thread R/h = 2",
             cube.clone(),
-            thread_fractions(&cube, [cx, cz], 2.0 * h),
+            disc_fractions(&cube, [cx, cz], 2.0 * h),
             1.0 / (2.0 * h),
             0.85,
         ),

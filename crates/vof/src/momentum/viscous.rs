@@ -35,13 +35,6 @@ fn viscous_axis<'a, L: FaceLocation>(u: &'a FaceVelocity, mu: &'a CellField, out
     let active = Axis::ALL.map(|b| grid.is_active(b));
     // Every sample is at a fixed offset from the face in its own field (`u_a`, `u_b`,
     // μ): the kernel walks rows with a line per offset.
-    let off = |terms: &[(usize, isize)]| {
-        let mut d = [0; 3];
-        for &(ax, s) in terms {
-            d[ax] += s;
-        }
-        d
-    };
     out.par_rows_mut(|j, k, o| {
         let n = o.len();
         let line = |v: View<'a>, d: [isize; 3]| v.line(d, j, k, n);
@@ -53,11 +46,11 @@ fn viscous_axis<'a, L: FaceLocation>(u: &'a FaceVelocity, mu: &'a CellField, out
             if b == a {
                 // τ_aa = 2μ ∂_a u_a at the cells f − e_a (lo = −1) and f (lo = 0).
                 let (u_m, u_0, u_p) = (
-                    line(ua, off(&[(a, -1)])),
+                    line(ua, offset(&[(a, -1)])),
                     line(ua, [0; 3]),
-                    line(ua, off(&[(a, 1)])),
+                    line(ua, offset(&[(a, 1)])),
                 );
-                let (m_m, m_0) = (line(m, off(&[(a, -1)])), line(m, [0; 3]));
+                let (m_m, m_0) = (line(m, offset(&[(a, -1)])), line(m, [0; 3]));
                 for (i, v) in o.iter_mut().enumerate() {
                     let hi = 2.0 * m_0[i] * (u_p[i] - u_0[i]) / h[a];
                     let lo = 2.0 * m_m[i] * (u_0[i] - u_m[i]) / h[a];
@@ -67,11 +60,19 @@ fn viscous_axis<'a, L: FaceLocation>(u: &'a FaceVelocity, mu: &'a CellField, out
                 let ub = comps[b];
                 // Edges at b-face index f_b + lo, lo = 0 (low) and 1 (high): μ_e the
                 // mean of the four cells around the edge.
-                let mu =
-                    [-1, 0, 1].map(|s| (line(m, off(&[(b, s)])), line(m, off(&[(b, s), (a, -1)]))));
-                let u_a = [-1, 0, 1].map(|s| line(ua, off(&[(b, s)])));
-                let u_b =
-                    [0, 1].map(|s| (line(ub, off(&[(b, s)])), line(ub, off(&[(b, s), (a, -1)]))));
+                let mu = [-1, 0, 1].map(|s| {
+                    (
+                        line(m, offset(&[(b, s)])),
+                        line(m, offset(&[(b, s), (a, -1)])),
+                    )
+                });
+                let u_a = [-1, 0, 1].map(|s| line(ua, offset(&[(b, s)])));
+                let u_b = [0, 1].map(|s| {
+                    (
+                        line(ub, offset(&[(b, s)])),
+                        line(ub, offset(&[(b, s), (a, -1)])),
+                    )
+                });
                 for (i, v) in o.iter_mut().enumerate() {
                     let tau = |lo: usize| {
                         let (e, below) = (mu[lo + 1], mu[lo]);
@@ -85,6 +86,15 @@ fn viscous_axis<'a, L: FaceLocation>(u: &'a FaceVelocity, mu: &'a CellField, out
             }
         }
     });
+}
+
+/// The sample offset `Σ s e_ax` over the `(axis, shift)` pairs `terms`.
+fn offset(terms: &[(usize, isize)]) -> [isize; 3] {
+    let mut d = [0; 3];
+    for &(ax, s) in terms {
+        d[ax] += s;
+    }
+    d
 }
 
 /// The largest stiffness of the explicit viscous term over the velocity control volumes
@@ -134,28 +144,21 @@ fn rate_axis<L: FaceLocation>(mu: &CellField, isr: &FaceVelocity, rho: &Field<L>
     let r = [View::new(&isr.x), View::new(&isr.y), View::new(&isr.z)];
     let h = grid.spacing();
     let active = Axis::ALL.map(|b| grid.is_active(b));
-    let off = |terms: &[(usize, isize)]| {
-        let mut d = [0; 3];
-        for &(ax, s) in terms {
-            d[ax] += s;
-        }
-        d
-    };
     rho.par_max_rows(|j, k, rho_f| {
         let n = rho_f.len();
         let ln = |c: usize, d: [isize; 3]| r[c].line(d, j, k, n);
         let lm = |d: [isize; 3]| m.line(d, j, k, n);
         let r_f = ln(a, [0; 3]);
-        let (r_lo, r_hi) = (ln(a, off(&[(a, -1)])), ln(a, off(&[(a, 1)])));
-        let (mu_lo, mu_hi) = (lm(off(&[(a, -1)])), lm([0; 3]));
+        let (r_lo, r_hi) = (ln(a, offset(&[(a, -1)])), ln(a, offset(&[(a, 1)])));
+        let (mu_lo, mu_hi) = (lm(offset(&[(a, -1)])), lm([0; 3]));
         // Per transverse axis b: the four cells around each of the two b-edges, u_a's
         // neighbours across them and the four b-faces around them.
         let across = [0, 1, 2].map(|b| {
             (b != a && active[b]).then(|| {
                 (
-                    [-1, 0, 1].map(|s| (lm(off(&[(b, s)])), lm(off(&[(b, s), (a, -1)])))),
-                    (ln(a, off(&[(b, -1)])), ln(a, off(&[(b, 1)]))),
-                    [0, 1].map(|s| (ln(b, off(&[(b, s)])), ln(b, off(&[(b, s), (a, -1)])))),
+                    [-1, 0, 1].map(|s| (lm(offset(&[(b, s)])), lm(offset(&[(b, s), (a, -1)])))),
+                    (ln(a, offset(&[(b, -1)])), ln(a, offset(&[(b, 1)]))),
+                    [0, 1].map(|s| (ln(b, offset(&[(b, s)])), ln(b, offset(&[(b, s), (a, -1)])))),
                 )
             })
         });
