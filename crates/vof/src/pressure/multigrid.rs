@@ -245,6 +245,7 @@ fn restrict(fine: &Stencil, coarse_level: &Stencil, r: &[f64], out: &mut [f64]) 
     let act = fine.active;
     let children = act.iter().filter(|&&a| a).count();
     let w = 1.0 / (1usize << children) as f64;
+    let per_x = if act[0] { 2 } else { 1 };
     let cslab = nc[0] * nc[1];
     out.par_chunks_mut(cslab)
         .with_min_len(min_slabs(4 * cslab))
@@ -262,14 +263,10 @@ fn restrict(fine: &Stencil, coarse_level: &Stencil, r: &[f64], out: &mut [f64]) 
                     let rf = &r[start..start + nf[0]];
                     let cj = coarse(j, act[1]);
                     let oc = &mut os[nc[0] * cj..nc[0] * (cj + 1)];
-                    if act[0] {
-                        for (o, pair) in oc.iter_mut().zip(rf.chunks(2)) {
-                            for &v in pair {
-                                *o += w * v;
-                            }
-                        }
-                    } else {
-                        for (o, &v) in oc.iter_mut().zip(rf) {
+                    // The children of coarse cell i along x: 2i and 2i + 1 (one cell
+                    // where x is flat).
+                    for (o, children) in oc.iter_mut().zip(rf.chunks(per_x)) {
+                        for &v in children {
                             *o += w * v;
                         }
                     }
@@ -283,6 +280,7 @@ fn prolong_add(fine: &Stencil, coarse_level: &Stencil, xc: &[f64], x: &mut [f64]
     let nf = fine.n;
     let nc = coarse_level.n;
     let act = fine.active;
+    let per_x = if act[0] { 2 } else { 1 };
     let slab = nf[0] * nf[1];
     x.par_chunks_mut(slab)
         .with_min_len(min_slabs(slab))
@@ -291,14 +289,8 @@ fn prolong_add(fine: &Stencil, coarse_level: &Stencil, xc: &[f64], x: &mut [f64]
             for (j, row) in xs.chunks_exact_mut(nf[0]).enumerate() {
                 let start = nc[0] * (coarse(j, act[1]) + nc[1] * coarse(k, act[2]));
                 let rc = &xc[start..start + nc[0]];
-                if act[0] {
-                    for (pair, &c) in row.chunks_mut(2).zip(rc) {
-                        for v in pair {
-                            *v += c;
-                        }
-                    }
-                } else {
-                    for (v, &c) in row.iter_mut().zip(rc) {
+                for (children, &c) in row.chunks_mut(per_x).zip(rc) {
+                    for v in children {
                         *v += c;
                     }
                 }
