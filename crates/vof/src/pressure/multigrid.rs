@@ -175,8 +175,11 @@ impl Multigrid {
         {
             let (here, below) = bufs.split_at_mut(l + 1);
             let me = &mut here[l];
-            me.x.fill(0.0);
-            for _ in 0..self.sweeps {
+            // From the zero initial guess the first half sweep is `x = b/d` on colour
+            // 0 (its neighbours are 0) and 0 elsewhere.
+            s.relax_from_zero(&me.b, &mut me.x, 0);
+            s.gauss_seidel_colour(&me.b, &mut me.x, &mut me.tmp, 1);
+            for _ in 1..self.sweeps {
                 s.gauss_seidel_colour(&me.b, &mut me.x, &mut me.tmp, 0);
                 s.gauss_seidel_colour(&me.b, &mut me.x, &mut me.tmp, 1);
             }

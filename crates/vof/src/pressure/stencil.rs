@@ -409,6 +409,31 @@ impl Stencil {
         );
     }
 
+    /// The first half sweep of [`Self::gauss_seidel_colour`] from `x = 0`: `x = b/d` on
+    /// the cells of `colour` (their neighbours are all 0, so the neighbour sum is exactly
+    /// 0) and 0 on the others, without reading any neighbour.
+    pub fn relax_from_zero(&self, b: &[f64], x: &mut [f64], colour: usize) {
+        let n = self.n;
+        let slab = n[0] * n[1];
+        x.par_chunks_mut(slab)
+            .with_min_len(min_slabs(slab))
+            .enumerate()
+            .for_each(|(k, xs)| {
+                for (j, row) in xs.chunks_exact_mut(n[0]).enumerate() {
+                    let start = n[0] * j + slab * k;
+                    let (b, inv_d) = (&b[start..start + n[0]], &self.inv_diag[start..start + n[0]]);
+                    let first = (colour + j + k) % 2;
+                    for (i, v) in row.iter_mut().enumerate() {
+                        *v = if i % 2 == first {
+                            (b[i] + 0.0) * inv_d[i]
+                        } else {
+                            0.0
+                        };
+                    }
+                }
+            });
+    }
+
     /// One red–black Gauss–Seidel half sweep over the cells of `colour` (`(i+j+k) % 2`).
     /// A cell's update reads only cells of the other colour, so updating in place gives
     /// the same values in any order: on one thread (or a grid of fewer than two parallel
