@@ -68,3 +68,57 @@ fn parallel_maximum_is_the_serial_maximum() {
         assert_eq!(m.to_bits(), serial.to_bits(), "{threads} threads");
     }
 }
+
+/// The row access kernels are built on: `par_rows_mut` hands out every interior row
+/// once (a row handed out twice would hold twice its value), in x order, on any number of threads (here on an x-face field, whose rows have
+/// n + 1 samples); `line` and `line_shifted` read the same samples as `get`, ghosts
+/// included; `par_max_rows` is the serial maximum.
+#[test]
+fn rows_and_lines_address_the_samples_of_get() {
+    use sluice_mesh::{Axis, Field, XFace};
+    let grid = Grid::new([0.0; 3], [7, 4, 6], [0.1, 0.2, 0.3]).unwrap();
+    let f = CellField::from_fn(&grid, |p| p.x + 10.0 * p.y + 100.0 * p.z);
+    let mut g = f.clone();
+    fill_ghosts(&mut g, &Boundaries::walls(&grid), 0.0, pressure_bc).unwrap();
+    for (j, k) in [(0, 0), (3, 5), (1, 2)] {
+        let n = 7;
+        let line = g.line(-2, j, k, n + 4);
+        for (i, v) in line.iter().enumerate() {
+            assert_eq!(*v, g.get(i as isize - 2, j, k));
+        }
+        for axis in Axis::ALL {
+            for by in [-2, -1, 1, 2] {
+                let l = g.line_shifted(axis, by, j, k, n);
+                for (i, v) in l.iter().enumerate() {
+                    let mut c = [i as isize, j, k];
+                    c[axis.index()] += by;
+                    assert_eq!(*v, g.get(c[0], c[1], c[2]), "{axis:?} by {by}");
+                }
+            }
+        }
+    }
+    for threads in [1, 2, 4] {
+        let mut u: Field<XFace> = Field::zeros(&grid);
+        in_pool(threads, || {
+            u.par_rows_mut(|j, k, row| {
+                assert_eq!(row.len(), 8);
+                for (i, v) in row.iter_mut().enumerate() {
+                    *v += 1.0 + i as f64 + 10.0 * j as f64 + 100.0 * k as f64;
+                }
+            })
+        });
+        u.for_each_interior(|[i, j, k], v| {
+            assert_eq!(v, 1.0 + i as f64 + 10.0 * j as f64 + 100.0 * k as f64);
+        });
+        let rows_max = in_pool(threads, || {
+            f.par_max_rows(|j, k, row| {
+                row.iter()
+                    .enumerate()
+                    .map(|(i, v)| v * (1.0 + (i as f64 - 3.0) * (j - k) as f64))
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+        });
+        let serial = f.par_max(|[i, j, k], v| v * (1.0 + (i as f64 - 3.0) * (j - k) as f64));
+        assert_eq!(rows_max.to_bits(), serial.to_bits(), "{threads} threads");
+    }
+}
