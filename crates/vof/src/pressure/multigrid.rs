@@ -280,23 +280,16 @@ fn restrict(fine: &Stencil, coarse_level: &Stencil, r: &[f64], out: &mut [f64]) 
 
 /// `x_fine += P x_coarse` (injection).
 fn prolong_add(fine: &Stencil, coarse_level: &Stencil, xc: &[f64], x: &mut [f64]) {
-    let nf = fine.n;
     let nc = coarse_level.n;
     let act = fine.active;
     let per_x = if act[0] { 2 } else { 1 };
-    let slab = nf[0] * nf[1];
-    x.par_chunks_mut(slab)
-        .with_min_len(min_slabs(slab))
-        .enumerate()
-        .for_each(|(k, xs)| {
-            for (j, row) in xs.chunks_exact_mut(nf[0]).enumerate() {
-                let start = nc[0] * (coarse(j, act[1]) + nc[1] * coarse(k, act[2]));
-                let rc = &xc[start..start + nc[0]];
-                for (children, &c) in row.chunks_mut(per_x).zip(rc) {
-                    for v in children {
-                        *v += c;
-                    }
-                }
+    fine.par_rows(x, |j, k, _, row| {
+        let start = nc[0] * (coarse(j, act[1]) + nc[1] * coarse(k, act[2]));
+        let rc = &xc[start..start + nc[0]];
+        for (children, &c) in row.chunks_mut(per_x).zip(rc) {
+            for v in children {
+                *v += c;
             }
-        });
+        }
+    });
 }

@@ -341,6 +341,36 @@ impl Stencil {
         }
     }
 
+    /// Calls `f(j, k, start, row)` for every row along x of the cell vector `v` of this
+    /// level (`start` the row's first cell), in parallel over z-slabs of at least
+    /// [`min_slabs`] per task: the one row loop of the level's kernels.
+    pub(crate) fn par_rows(
+        &self,
+        v: &mut [f64],
+        f: impl Fn(usize, usize, usize, &mut [f64]) + Sync,
+    ) {
+        let n = self.n;
+        let slab = n[0] * n[1];
+        v.par_chunks_mut(slab)
+            .with_min_len(min_slabs(slab))
+            .enumerate()
+            .for_each(|(k, vs)| {
+                for (j, row) in vs.chunks_exact_mut(n[0]).enumerate() {
+                    f(j, k, n[0] * j + slab * k, row);
+                }
+            });
+    }
+
+    /// The neighbour rows of the row starting at cell `start`, read from `x`: offset
+    /// `o` gives the `n_x` values from `start + o`.
+    fn rows_of<'a>(&self, x: &'a [f64], start: usize) -> impl Fn(isize) -> &'a [f64] + use<'a> {
+        let len = self.n[0];
+        move |o| {
+            let s = (start as isize + o) as usize;
+            &x[s..s + len]
+        }
+    }
+
     /// `y = A x`, in parallel over z-slabs.
     pub fn apply(&self, x: &[f64], y: &mut [f64]) {
         self.rows(x, y, None);
@@ -354,27 +384,16 @@ impl Stencil {
     /// `y = A x`, or `y = b − A x` with `b`, in parallel over z-slabs: the one row loop
     /// behind [`Self::apply`] and [`Self::residual`].
     fn rows(&self, x: &[f64], y: &mut [f64], b: Option<&[f64]>) {
-        let n = self.n;
-        let slab = n[0] * n[1];
-        y.par_chunks_mut(slab)
-            .with_min_len(min_slabs(slab))
-            .enumerate()
-            .for_each(|(k, ys)| {
-                for (j, yr) in ys.chunks_exact_mut(n[0]).enumerate() {
-                    let start = n[0] * j + slab * k;
-                    let at = |o: isize| {
-                        let s = (start as isize + o) as usize;
-                        &x[s..s + n[0]]
-                    };
-                    let row = self.row(start, j, k, at);
-                    row.product(&x[start..start + n[0]], &self.diag[start..], yr);
-                    if let Some(b) = b {
-                        for (y, &b) in yr.iter_mut().zip(&b[start..start + n[0]]) {
-                            *y = b - *y;
-                        }
-                    }
+        let len = self.n[0];
+        self.par_rows(y, |j, k, start, yr| {
+            let row = self.row(start, j, k, self.rows_of(x, start));
+            row.product(&x[start..start + len], &self.diag[start..], yr);
+            if let Some(b) = b {
+                for (y, &b) in yr.iter_mut().zip(&b[start..start + len]) {
+                    *y = b - *y;
                 }
-            });
+            }
+        });
     }
 
     /// Relaxes row `(j, k)` (first cell `start`) of `x` in place for `colour`, its
@@ -413,33 +432,25 @@ impl Stencil {
     /// the cells of `colour` (their neighbours are all 0, so the neighbour sum is exactly
     /// 0) and 0 on the others, without reading any neighbour.
     pub fn relax_from_zero(&self, b: &[f64], x: &mut [f64], colour: usize) {
-        let n = self.n;
-        let slab = n[0] * n[1];
-        x.par_chunks_mut(slab)
-            .with_min_len(min_slabs(slab))
-            .enumerate()
-            .for_each(|(k, xs)| {
-                for (j, row) in xs.chunks_exact_mut(n[0]).enumerate() {
-                    let start = n[0] * j + slab * k;
-                    let (b, inv_d) = (&b[start..start + n[0]], &self.inv_diag[start..start + n[0]]);
-                    let first = (colour + j + k) % 2;
-                    for (i, v) in row.iter_mut().enumerate() {
-                        *v = if i % 2 == first {
-                            (b[i] + 0.0) * inv_d[i]
-                        } else {
-                            0.0
-                        };
-                    }
-                }
-            });
+        let len = self.n[0];
+        self.par_rows(x, |j, k, start, row| {
+            let (b, inv_d) = (&b[start..start + len], &self.inv_diag[start..start + len]);
+            let first = (colour + j + k) % 2;
+            for (i, v) in row.iter_mut().enumerate() {
+                *v = if i % 2 == first {
+                    (b[i] + 0.0) * inv_d[i]
+                } else {
+                    0.0
+                };
+            }
+        });
     }
 
     /// One red–black Gauss–Seidel half sweep over the cells of `colour` (`(i+j+k) % 2`).
     /// A cell's update reads only cells of the other colour, so updating in place gives
     /// the same values in any order: on one thread (or a grid of fewer than two parallel
-    /// tasks) the
-    /// sweep runs in place; otherwise each slab is copied to `tmp`, relaxed there from
-    /// the neighbours in `x`, and copied back. The result is the same for any thread
+    /// tasks) the sweep runs in place; otherwise each row is copied to `tmp`, relaxed
+    /// there from the neighbours in `x`, and copied back. The result is the same for any thread
     /// count.
     pub fn gauss_seidel_colour(&self, b: &[f64], x: &mut [f64], tmp: &mut [f64], colour: usize) {
         let n = self.n;
@@ -454,25 +465,15 @@ impl Stencil {
         }
         {
             let xr: &[f64] = x;
-            tmp.par_chunks_mut(slab)
-                .with_min_len(min_slabs(slab))
-                .enumerate()
-                .for_each(|(k, ts)| {
-                    ts.copy_from_slice(&xr[slab * k..slab * (k + 1)]);
-                    for (j, tr) in ts.chunks_exact_mut(n[0]).enumerate() {
-                        let start = n[0] * j + slab * k;
-                        let at = |o: isize| {
-                            let s = (start as isize + o) as usize;
-                            &xr[s..s + n[0]]
-                        };
-                        self.row(start, j, k, at).relax(
-                            tr,
-                            &b[start..],
-                            &self.inv_diag[start..],
-                            (colour + j + k) % 2,
-                        );
-                    }
-                });
+            self.par_rows(tmp, |j, k, start, tr| {
+                tr.copy_from_slice(&xr[start..start + n[0]]);
+                self.row(start, j, k, self.rows_of(xr, start)).relax(
+                    tr,
+                    &b[start..],
+                    &self.inv_diag[start..],
+                    (colour + j + k) % 2,
+                );
+            });
         }
         x.par_chunks_mut(slab)
             .zip(tmp.par_chunks(slab))
