@@ -265,7 +265,10 @@ impl TwoPhaseModel {
         surface.validate()?;
         surface.check_patches(self.flow.boundaries())?;
         self.surface = if surface.is_active() {
-            Some(SurfaceForce::new(self.flow.grid(), surface)?)
+            Some(
+                SurfaceForce::new(self.flow.grid(), surface)?
+                    .with_interface_tolerance(self.scheme.interface_tolerance())?,
+            )
         } else {
             None
         };

@@ -572,3 +572,54 @@ fn capillary_limit_formula() {
     assert_eq!(capillary_dt(&mix, 0.0, h), f64::INFINITY);
     assert!(SurfaceTension::csf(-1.0).validate().is_err());
 }
+
+/// The interface tolerance: a fraction of 1e-8 beside a circle is debris for the
+/// default 1e-6 and an interface cell for the geometric scheme's 1e-10, and each
+/// scheme hands its own to the surface force (at 1e-6 the 3-D static drop's currents
+/// stayed at 1e-6 instead of decaying below 1e-9, case `interface/static-drop`).
+#[test]
+fn interface_tolerance_follows_the_scheme() {
+    let g = Grid::from_extent([0.0; 3], [1.0, 1.0 / 32.0, 1.0], [32, 1, 32]).unwrap();
+    let mut gamma = disc_fractions(&g, [0.5, 0.5], 0.3);
+    assert_eq!(
+        gamma.get(16, 0, 27),
+        0.0,
+        "the cell above the circle is empty"
+    );
+    gamma.set(16, 0, 27, 1e-8);
+    let b = Boundaries::walls(&g);
+    let count = |tol: f64| {
+        let mut hf = HeightCurvature::new(&g).with_tolerance(tol);
+        hf.compute(&gamma, &b, 0.0).unwrap();
+        hf.stats().interface_cells
+    };
+    assert_eq!(count(1e-10), count(1e-6) + 1);
+    assert_eq!(
+        HeightCurvature::new(&g).tolerance(),
+        sluice_vof::surface_tension::height::INTERFACE_TOLERANCE
+    );
+
+    let (m, _, _) = drop_model(CurvatureMethod::HeightFunction, 32);
+    let force = m.surface_force().unwrap();
+    assert_eq!(
+        force.interface_tolerance(),
+        m.scheme().interface_tolerance()
+    );
+    assert_eq!(
+        force.interface_tolerance(),
+        sluice_vof::interface::geometric::SHARP_INTERFACE_TOLERANCE
+    );
+    let err = sluice_vof::surface_tension::SurfaceForce::new(
+        &g,
+        SurfaceTension {
+            coefficient: 1.0,
+            curvature: CurvatureMethod::HeightFunction,
+            ..SurfaceTension::default()
+        },
+    )
+    .unwrap()
+    .with_interface_tolerance(0.7)
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("interface tolerance 0.7"), "{err}");
+}

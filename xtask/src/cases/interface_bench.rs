@@ -12,7 +12,7 @@
 use sluice_vof::CurvatureMethod;
 
 use super::interface::single_vortex_runs;
-use super::interface_drop::{D, LAPLACE, QUICK_CAPILLARY_TIMES};
+use super::interface_drop::{D, LAPLACE, Placement, QUICK_CAPILLARY_TIMES};
 use crate::bench::{BenchCase, BenchResult, Figure};
 
 /// The unit of the figures whose x axis is the wall time (see
@@ -78,7 +78,8 @@ fn static_drop(quick: bool) -> BenchResult {
             ),
             ("height-function", CurvatureMethod::HeightFunction),
         ] {
-            let r = super::interface_drop::run(n, false, curvature, t_end, LAPLACE)?;
+            let r =
+                super::interface_drop::run(n, false, Placement::Centre, curvature, t_end, LAPLACE)?;
             if let Some(f) = &r.failure {
                 eprintln!("    {label} {n}²: stopped ({f}); not charted");
                 continue;

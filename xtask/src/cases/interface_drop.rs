@@ -4,26 +4,34 @@
 //! at rest with `p_in − p_out = σ/R`; the residual ("spurious") velocity measures the
 //! imbalance of the discrete surface force and the pressure gradient.
 //!
-//! Differences from Basilisk's set-up: no-slip walls (Basilisk: symmetry), the full
-//! Navier–Stokes step with advection and PLIC transport (Basilisk: Stokes flow), a
-//! uniform grid. Two curvatures: the exact `1/R` (balanced force alone: Francois et al.
-//! 2006, J. Comput. Phys. 213:141, § 4.1 — machine zero) and CSF, equation (8) of Li & Li
-//! (2017), with 4 passes of 1-2-1 smoothing, and height functions (Popinet 2009), for
-//! which the goal is ≤ 1e-8 at the end of the run. Quick mode runs 10 capillary
-//! times `√(ρD³/σ)`; full mode Basilisk's `t = D²/μ` (≈ 110 capillary times). With
-//! height functions the currents decay to ≈ 2e-11 by 14 capillary times; later the
-//! grid-centred drop slides off its position (the symmetric state is an unstable
-//! equilibrium of the discrete force, growth rate ∝ 1/μ), so the full run ends near
-//! 1e-4 and misses the goal (the metrics report the smallest value, its time and how
-//! far the drop moved). A 3-D drop: 16³ (D/h = 12.8) for 1 capillary time in quick
-//! mode, 32³ for 10 in full mode. In full mode, a stability sweep over La = 1.2e4 …
-//! 1.2e6 for CSF and HF (bounded, or the error the program gives) and the 16³ drop for
-//! 10 capillary times, whose mode-2 oscillation grows (≈ ×4 a period) at that
-//! resolution whatever the step or the wall distance.
+//! Two placements ([`Placement`]). Basilisk's own: the drop centred on the corner of the
+//! box, every side a free-slip wall (Basilisk's default symmetry), so that a quarter
+//! (2-D) or an eighth (3-D) of the drop is simulated and its mirror images pin it in
+//! place. And the whole drop centred in a closed box with no-slip walls. Other
+//! differences: the full Navier–Stokes step with advection and PLIC transport (Basilisk:
+//! Stokes flow), a uniform grid. Three curvatures: the exact `1/R` (balanced force
+//! alone: Francois et al. 2006, J. Comput. Phys. 213:141, § 4.1 — machine zero), CSF,
+//! equation (8) of Li & Li (2017), with 4 passes of 1-2-1 smoothing, and height
+//! functions (Popinet 2009), for which the goal is ≤ 1e-8 at the end of the
+//! run.
+//!
+//! Quick mode runs the centred drop for 10 capillary times `√(ρD³/σ)` (its currents
+//! decay faster in the small closed box). Full mode runs Basilisk's set-up for
+//! Basilisk's `t = D²/μ` (≈ 110 capillary times): with height functions the currents
+//! fall to ≈ 1e-12 by 55 capillary times and stay there. The centred drop is run as
+//! long for comparison: its currents reach ≈ 1e-12 too, then the drop slides off its
+//! grid-symmetric position (an unstable equilibrium of the discrete force that nothing
+//! pins in a closed box, growth rate ∝ 1/μ) and they rise to 1e-4–1e-3. In 3-D, a 16³
+//! drop (D/h = 12.8) for 1 capillary time in quick mode; in full mode Basilisk's set-up
+//! at 32³ (D/h = 25.6) for 30 capillary times (height functions; CSF for 10), and a
+//! stability sweep over La = 1.2e4 … 1.2e6 for CSF and HF (bounded, or the error the
+//! program gives) and the 16³ drop for 10 capillary times, whose mode-2 oscillation
+//! grows (≈ ×4 a period) at that resolution whatever the step, the wall distance or the
+//! placement.
 
 use std::time::Instant;
 
-use sluice_mesh::{Axis, Boundaries, CellField, Grid};
+use sluice_mesh::{Axis, Boundaries, CellField, Grid, PatchKind};
 use sluice_vof::{
     CurvatureMethod, FlowParams, Fluid, Forcing, GeometricParams, Mixture, SolveParams,
     SurfaceTension, TwoPhaseModel,
@@ -98,12 +106,60 @@ pub(crate) struct DropRun {
 /// A speed above this (√(σ/ρD)) counts as a blown-up run in the stability sweep.
 const BLOW_UP: f64 = 10.0;
 
-/// The drop on `n` cells per side (3-D with `three_d`) at Laplace number `laplace`,
-/// run to `t_end`; a step error or a speed above [`BLOW_UP`] ends the run with
-/// `failure` set.
+/// Where the drop sits in the unit box.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Placement {
+    /// Basilisk's `spurious.c`: the centre at the box's corner (the origin), a quarter
+    /// (2-D) or an eighth (3-D) of the drop in the box, every side a free-slip wall, so
+    /// the sides through the centre are mirror planes. The mirrors pin the drop: it
+    /// cannot translate, as in Basilisk's run.
+    Corner,
+    /// The whole drop at the centre of a closed box with no-slip walls. Nothing pins it,
+    /// and the grid-symmetric position is an unstable equilibrium of the discrete force:
+    /// after the currents have decayed, the drop slides off it.
+    Centre,
+}
+
+impl Placement {
+    /// The drop's centre (the same on every axis).
+    fn centre(self) -> f64 {
+        match self {
+            Placement::Corner => 0.0,
+            Placement::Centre => 0.5,
+        }
+    }
+
+    /// The box's boundaries.
+    fn boundaries(self, g: &Grid) -> Result<Boundaries, String> {
+        match self {
+            Placement::Corner => Boundaries::new(
+                g,
+                std::array::from_fn(|_| PatchKind::FreeSlipWall),
+                Vec::new(),
+            )
+            .map_err(|e| e.to_string()),
+            Placement::Centre => Ok(Boundaries::walls(g)),
+        }
+    }
+
+    /// Its name in the metrics' descriptions.
+    fn describe(self) -> &'static str {
+        match self {
+            Placement::Corner => {
+                "drop centred on the box's corner with mirror (free-slip) sides, as Basilisk's spurious.c"
+            }
+            Placement::Centre => "whole drop centred in a closed box with no-slip walls",
+        }
+    }
+}
+
+/// The drop on `n` cells per side (3-D with `three_d`) placed by `placement`, at Laplace
+/// number `laplace`, run to `t_end`; a step error or a speed above [`BLOW_UP`] ends the
+/// run with `failure` set.
 pub(crate) fn run(
     n: usize,
     three_d: bool,
+    placement: Placement,
     curvature: CurvatureMethod,
     t_end: f64,
     laplace: f64,
@@ -126,7 +182,8 @@ pub(crate) fn run(
     };
     let g = Grid::from_extent([0.0; 3], [1.0, ly, 1.0], [n, ny, n]).map_err(|e| e.to_string())?;
     let r = 0.5 * D;
-    let gamma = drop_fractions(&g, 0.5, r, if three_d { 32 } else { 256 });
+    let c = placement.centre();
+    let gamma = drop_fractions(&g, c, r, if three_d { 32 } else { 256 });
     let params = FlowParams {
         pressure: SolveParams {
             rel_tolerance: 1e-12,
@@ -136,7 +193,7 @@ pub(crate) fn run(
     };
     let mut m = TwoPhaseModel::geometric(
         &g,
-        Boundaries::walls(&g),
+        placement.boundaries(&g)?,
         mix,
         params,
         GeometricParams::default(),
@@ -155,8 +212,8 @@ pub(crate) fn run(
         let (mut pin, mut nin, mut pout, mut nout) = (0.0, 0.0, 0.0, 0.0);
         p.for_each_interior(|[i, j, k], v| {
             let x = g.cell_centre([i as usize, j as usize, k as usize]);
-            let dy = if three_d { x.y - 0.5 } else { 0.0 };
-            let d = ((x.x - 0.5).powi(2) + dy * dy + (x.z - 0.5).powi(2)).sqrt();
+            let dy = if three_d { x.y - c } else { 0.0 };
+            let d = ((x.x - c).powi(2) + dy * dy + (x.z - c).powi(2)).sqrt();
             if d < 0.5 * r {
                 pin += v;
                 nin += 1.0;
@@ -240,10 +297,11 @@ pub(crate) fn run(
 fn run_ok(
     n: usize,
     three_d: bool,
+    placement: Placement,
     curvature: CurvatureMethod,
     t_end: f64,
 ) -> Result<DropRun, String> {
-    let r = run(n, three_d, curvature, t_end, LAPLACE)?;
+    let r = run(n, three_d, placement, curvature, t_end, LAPLACE)?;
     match &r.failure {
         Some(f) => Err(format!("static drop ({curvature:?}): {f}")),
         None => Ok(r),
@@ -254,21 +312,22 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
     let n = 32;
     let t_visc = D * D / (D / LAPLACE).sqrt();
     let t_cap = D.powf(1.5);
-    // Quick: 10 capillary times √(ρD³/σ) (≈ 9 % of Basilisk's run, ≈ 3 300 steps), by
-    // when the height-function currents have decayed below the goal; full: Basilisk's
-    // whole run t = D²/μ ≈ 110 capillary times (≈ 36 000 steps).
-    let t_end = match mode {
-        Mode::Quick => QUICK_CAPILLARY_TIMES * t_cap,
-        Mode::Full => t_visc,
+    // Quick: the whole drop in a closed box for 10 capillary times √(ρD³/σ) (≈ 9 % of
+    // Basilisk's run, ≈ 3 300 steps), by when its height-function currents have decayed
+    // below the goal and before it starts to slide; full: Basilisk's set-up, the drop
+    // centred on the corner between mirror planes, for Basilisk's whole run
+    // t = D²/μ ≈ 110 capillary times (≈ 36 000 steps).
+    let (t_end, placement) = match mode {
+        Mode::Quick => (QUICK_CAPILLARY_TIMES * t_cap, Placement::Centre),
+        Mode::Full => (t_visc, Placement::Corner),
     };
     let mut metrics = Vec::new();
-    let label = format!(
-        "t = {:.3} (D²/μ = {t_visc:.1}), {n}² cells, D/h = 25.6",
-        t_end
-    );
+    let run_label = format!("t = {t_end:.3} (D²/μ = {t_visc:.1}), {n}² cells, D/h = 25.6");
+    let label = format!("{run_label}, {}", placement.describe());
     let exact = run_ok(
         n,
         false,
+        placement,
         CurvatureMethod::Prescribed(1.0 / (0.5 * D)),
         t_end,
     )?;
@@ -292,12 +351,12 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
         .reference(0.0)
         .upper(1e-8),
     );
-    let hf = run_ok(n, false, CurvatureMethod::HeightFunction, t_end)?;
+    let hf = run_ok(n, false, placement, CurvatureMethod::HeightFunction, t_end)?;
     let hf_note = match mode {
         Mode::Quick => format!(
-            "quick mode stops at {QUICK_CAPILLARY_TIMES} capillary times, after the decay and before the drift of the full run (see hf-centroid-shift)"
+            "quick mode stops at {QUICK_CAPILLARY_TIMES} capillary times, after the decay and before the closed-box drop starts to slide (full mode: hf-closed-box-*)"
         ),
-        Mode::Full => "full run to t = D²/μ as Basilisk: the currents fall to ≈ 2e-11 by t ≈ 14 √(ρD³/σ), then the centred drop slides off its grid-symmetric position (an unstable equilibrium of the discrete force: the growth rate scales as 1/μ, 0.36 per capillary time at La = 12 000, 0.13 at La = 1 200) and the currents rise to ≈ 1e-4".into(),
+        Mode::Full => "full run to t = D²/μ in Basilisk's set-up: the currents fall to ≈ 1e-12 by t ≈ 55 √(ρD³/σ) and stay there".into(),
     };
     metrics.push(
         Metric::new(
@@ -340,7 +399,10 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
         .reference(0.0)
         .upper(0.01),
     );
-    let csf = run_ok(n, false, CurvatureMethod::default(), t_end)?;
+    if mode == Mode::Full {
+        metrics.extend(closed_box_drift(n, t_end, &run_label)?);
+    }
+    let csf = run_ok(n, false, placement, CurvatureMethod::default(), t_end)?;
     // Regression guards: measured 0.094 after 10 capillary times, 0.156 at D²/μ.
     let csf_window = match mode {
         Mode::Quick => 0.15,
@@ -361,15 +423,25 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
         "√(σ/ρD)",
         "largest |u| over all steps (CSF)",
     ));
+    // CSF's static balance depends on the room around the drop: 0.11 % in the closed
+    // unit box, whose walls stand 0.1 from the drop, but 1.42 % both in Basilisk's
+    // set-up and for the whole drop in a closed 2 × 2 box at the same h.
+    let (csf_jump_window, csf_jump_note) = match mode {
+        Mode::Quick => (0.01, "the issue's 1 %"),
+        Mode::Full => (
+            0.02,
+            "1.42 % in Basilisk's set-up, as for the whole drop in a closed 2 × 2 box at the same h (0.11 % in the unit box, whose walls stand 0.1 from the drop); guard 2 %",
+        ),
+    };
     metrics.push(
         Metric::new(
             "csf-laplace-jump-error-first-step",
             csf.jump_first.abs(),
             "1",
-            "|Δp R/σ − 1| after the first step (the static balance of force and pressure), CSF; the issue's 1 %",
+            format!("|Δp R/σ − 1| after the first step (the static balance of force and pressure), CSF; {csf_jump_note}"),
         )
         .reference(0.0)
-        .upper(0.01),
+        .upper(csf_jump_window),
     );
     metrics.push(
         Metric::new(
@@ -384,17 +456,25 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
     // 3-D: 16³ (D/h = 12.8) for 1 capillary time in quick mode; 32³ (D/h = 25.6) for 10
     // in full mode, where the 16³ drop's 10-capillary-time run joins the stability
     // figures.
-    let (n3, t3) = match mode {
-        Mode::Quick => (16, t_cap),
-        Mode::Full => (32, QUICK_CAPILLARY_TIMES * t_cap),
+    let (n3, t3, t3_csf) = match mode {
+        Mode::Quick => (16, t_cap, t_cap),
+        Mode::Full => (
+            32,
+            FULL_3D_CAPILLARY_TIMES * t_cap,
+            QUICK_CAPILLARY_TIMES * t_cap,
+        ),
     };
-    let label3 = format!(
-        "t = {t3:.3} ({:.0} √(ρD³/σ)), {n3}³ cells, D/h = {:.1}",
-        t3 / t_cap,
-        D * n3 as f64
-    );
-    let hf3 = run_ok(n3, true, CurvatureMethod::HeightFunction, t3)?;
-    let csf3 = run_ok(n3, true, CurvatureMethod::default(), t3)?;
+    let label3_at = |t: f64| {
+        format!(
+            "t = {t:.3} ({:.0} √(ρD³/σ)), {n3}³ cells, D/h = {:.1}, {}",
+            t / t_cap,
+            D * n3 as f64,
+            placement.describe()
+        )
+    };
+    let label3 = label3_at(t3);
+    let hf3 = run_ok(n3, true, placement, CurvatureMethod::HeightFunction, t3)?;
+    let csf3 = run_ok(n3, true, placement, CurvatureMethod::default(), t3_csf)?;
     let (hf3_window, hf3_note) = match mode {
         Mode::Quick => (
             HF3_QUICK_WINDOW,
@@ -442,7 +522,10 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
         "3d-csf-spurious-velocity",
         csf3.max_speed_end,
         "√(σ/ρD)",
-        format!("largest |u| at the end, {label3}, CSF (4 × 1-2-1)"),
+        format!(
+            "largest |u| at the end, {}, CSF (4 × 1-2-1)",
+            label3_at(t3_csf)
+        ),
     ));
     metrics.push(Metric::info(
         "3d-csf-laplace-jump-error",
@@ -506,6 +589,51 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
     Ok(Outcome { metrics, charts })
 }
 
+/// The whole drop in the closed no-slip box for the full run: the figures of its slide
+/// off the grid-symmetric position, which the mirrors of Basilisk's set-up prevent.
+fn closed_box_drift(n: usize, t_end: f64, label: &str) -> Result<Vec<Metric>, String> {
+    let r = run_ok(
+        n,
+        false,
+        Placement::Centre,
+        CurvatureMethod::HeightFunction,
+        t_end,
+    )?;
+    let what = format!(
+        "{label}, {}, height functions",
+        Placement::Centre.describe()
+    );
+    Ok(vec![
+        Metric::info(
+            "hf-closed-box-spurious-velocity-min-over-run",
+            r.min_speed.0,
+            "√(σ/ρD)",
+            format!(
+                "{what}: the smallest of the per-step largest |u|, at t = {:.2} √(ρD³/σ)",
+                r.min_speed.1
+            ),
+        ),
+        Metric::info(
+            "hf-closed-box-spurious-velocity",
+            r.max_speed_end,
+            "√(σ/ρD)",
+            format!(
+                "{what}: largest |u| at the end. Nothing pins this drop; its grid-symmetric position is an unstable equilibrium of the discrete force (the growth rate scales as 1/μ, 0.36 per capillary time at La = 12 000, 0.13 at La = 1 200), so after the decay it slides and the currents rise again"
+            ),
+        ),
+        Metric::info(
+            "hf-closed-box-centroid-shift",
+            r.centroid_shift,
+            "cells",
+            format!("{what}: how far the centroid moved over the run"),
+        ),
+    ])
+}
+
+/// How long the full-mode 3-D height-function run lasts, in capillary times: its
+/// currents decay at about 0.33 per capillary time and pass 1e-8 at about 21 (32³,
+/// Basilisk's set-up; 1.1e-9 at 30).
+const FULL_3D_CAPILLARY_TIMES: f64 = 30.0;
 /// How long the quick run lasts, in capillary times `√(ρD³/σ)`.
 pub(crate) const QUICK_CAPILLARY_TIMES: f64 = 10.0;
 /// Regression window of the quick 3-D HF run (16³, D/h = 12.8, 1 capillary time:
@@ -527,7 +655,7 @@ fn stability_sweep() -> Result<(Vec<Metric>, Chart), String> {
     ] {
         let mut points = Vec::new();
         for la in [12_000.0, 1.2e5, 1.2e6] {
-            let r = run(32, false, method, t_end, la)?;
+            let r = run(32, false, Placement::Corner, method, t_end, la)?;
             let verdict = match &r.failure {
                 Some(f) => format!("FAILED at t = {:.3} after {} steps: {f}", r.time, r.steps),
                 None => format!(
@@ -553,6 +681,7 @@ fn stability_sweep() -> Result<(Vec<Metric>, Chart), String> {
     let r = run(
         16,
         true,
+        Placement::Corner,
         CurvatureMethod::HeightFunction,
         10.0 * D.powf(1.5),
         LAPLACE,

@@ -83,6 +83,16 @@ pub trait InterfaceScheme: Send + std::fmt::Debug {
     /// The largest stable step for the face flux `flux` and cell fluid fraction `eps`
     /// (`None`: 1).
     fn max_dt(&self, flux: &StaggeredVector, eps: Option<&CellField>) -> DtLimit;
+
+    /// The liquid fraction `ε` below which a cell counts as empty, and above `1 − ε` as
+    /// full, wherever the interface geometry is read from γ (the height functions and
+    /// the interface cells of the face force, [`crate::surface_tension`]): the level of
+    /// the debris the scheme leaves beside the interface. The default,
+    /// [`INTERFACE_TOLERANCE`](crate::surface_tension::height::INTERFACE_TOLERANCE)
+    /// (1e-6), suits the smeared tails of an algebraic scheme.
+    fn interface_tolerance(&self) -> f64 {
+        crate::surface_tension::height::INTERFACE_TOLERANCE
+    }
 }
 
 /// γ of the fluid entering through a boundary face of kind `kind`: the inlet's

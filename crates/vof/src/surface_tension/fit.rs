@@ -131,11 +131,11 @@ fn cell_normal(g: &CellField, active: [bool; 3], c: [isize; 3]) -> [f64; 3] {
     mixed(&block)
 }
 
-/// The fitted curvature (m⁻¹) of interface cell `c` of `g` (ghosts filled): of the
-/// paraboloid and the sphere fitted to the fragments, the one with the smaller residual
-/// variance; `None` where neither is defined (too few fragments, or an ill-conditioned
-/// system).
-pub(crate) fn curvature(g: &CellField, c: [isize; 3]) -> Option<f64> {
+/// The fitted curvature (m⁻¹) of interface cell `c` of `g` (ghosts filled; interface
+/// cells by `tolerance`): of the paraboloid and the sphere fitted to the fragments, the
+/// one with the smaller residual variance; `None` where neither is defined (too few
+/// fragments, or an ill-conditioned system).
+pub(crate) fn curvature(g: &CellField, c: [isize; 3], tolerance: f64) -> Option<f64> {
     let grid = g.grid();
     let active = Axis::ALL.map(|a| grid.is_active(a));
     let h = grid.spacing();
@@ -161,7 +161,7 @@ pub(crate) fn curvature(g: &CellField, c: [isize; 3]) -> Option<f64> {
                 let o = [oi, oj, ok];
                 let q = [c[0] + oi, c[1] + oj, c[2] + ok];
                 let gq = gamma_at(g, q);
-                if !is_interface(gq) {
+                if !is_interface(gq, tolerance) {
                     continue;
                 }
                 let mq = cell_normal(g, active, q);

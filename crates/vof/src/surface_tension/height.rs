@@ -72,7 +72,9 @@ use super::ContactAngles;
 use super::curvature::CsfCurvature;
 use super::fit;
 
-/// `γ` in `(ε, 1 − ε)` marks an interface cell; `γ ≤ ε` is empty, `γ ≥ 1 − ε` full.
+/// The default interface tolerance `ε`: `γ` in `(ε, 1 − ε)` marks an interface cell,
+/// `γ ≤ ε` is empty, `γ ≥ 1 − ε` full ([`HeightCurvature::with_tolerance`]; the
+/// geometric scheme uses a smaller one, `SHARP_INTERFACE_TOLERANCE`).
 pub const INTERFACE_TOLERANCE: f64 = 1e-6;
 
 /// How far from the cell a bounded column's ends are searched: 11 cells at most.
@@ -85,10 +87,10 @@ const NEIGHBOUR_REACH: usize = 2;
 /// CSF smoothing passes of the fallback.
 const FALLBACK_PASSES: usize = 4;
 
-/// Whether `g` is an interface value (`ε < γ < 1 − ε`).
+/// Whether `g` is an interface value (`ε < γ < 1 − ε`, `ε` = `tolerance`).
 #[inline]
-pub fn is_interface(g: f64) -> bool {
-    g > INTERFACE_TOLERANCE && g < 1.0 - INTERFACE_TOLERANCE
+pub fn is_interface(g: f64, tolerance: f64) -> bool {
+    g > tolerance && g < 1.0 - tolerance
 }
 
 /// How the curvature of the interface cells of the last computation was obtained.
@@ -124,6 +126,7 @@ pub struct HeightCurvature {
     csf: CsfCurvature,
     route: Vec<(f64, u8)>,
     stats: HeightStats,
+    tolerance: f64,
 }
 
 /// The route codes of `route`.
@@ -167,7 +170,22 @@ impl HeightCurvature {
             csf: CsfCurvature::new(grid),
             route: Vec::with_capacity(grid.cell_count()),
             stats: HeightStats::default(),
+            tolerance: INTERFACE_TOLERANCE,
         }
+    }
+
+    /// The same with the interface tolerance `tolerance` (default
+    /// [`INTERFACE_TOLERANCE`]): `γ ≤ ε` counts as empty and `γ ≥ 1 − ε` as full in the
+    /// columns, and only cells in between get a curvature. A scheme states its own
+    /// ([`crate::InterfaceScheme::interface_tolerance`]).
+    pub fn with_tolerance(mut self, tolerance: f64) -> HeightCurvature {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// The interface tolerance.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
     }
 
     /// The liquid fraction of the last [`HeightCurvature::compute`], ghosts filled.
@@ -194,6 +212,7 @@ impl HeightCurvature {
             boundaries,
             cot: self.cot,
             patch_cot: &self.patch_cot,
+            tolerance: self.tolerance,
         };
         self.route.clear();
         (0..grid.cell_count())
@@ -252,7 +271,8 @@ impl HeightCurvature {
                     self.route[l] = (sum / count, NEIGHBOURS);
                     stats.neighbour_mean += 1;
                     stats.csf_fallback -= 1;
-                } else if let Some(kappa) = fit::curvature(g, [i as isize, j as isize, k as isize])
+                } else if let Some(kappa) =
+                    fit::curvature(g, [i as isize, j as isize, k as isize], self.tolerance)
                 {
                     self.route[l] = (kappa, FITTED);
                     stats.surface_fit += 1;
@@ -331,7 +351,7 @@ pub(crate) fn gamma_at(g: &CellField, mut c: [isize; 3]) -> f64 {
 /// The curvature of cell `c` and how it was found (`NOT_INTERFACE` with 0 outside the
 /// interface, `FAILED` with NaN where no axis has consistent heights).
 fn cell_curvature(g: &CellField, walls: &Walls, c: [isize; 3]) -> (f64, u8) {
-    if !is_interface(g.get(c[0], c[1], c[2])) {
+    if !is_interface(g.get(c[0], c[1], c[2]), walls.tolerance) {
         return (0.0, NOT_INTERFACE);
     }
     let grid = g.grid();
@@ -399,11 +419,12 @@ fn for_offsets(tang: &[usize], mut f: impl FnMut([(usize, isize); 2], f64)) {
 }
 
 /// The walls a height stencil may cross: the boundaries, `cot θ` per side and per
-/// named patch.
+/// named patch; and the interface tolerance its columns read γ with.
 struct Walls<'a> {
     boundaries: &'a Boundaries,
     cot: [f64; 6],
     patch_cot: &'a [(String, f64)],
+    tolerance: f64,
 }
 
 impl Walls<'_> {
@@ -453,7 +474,7 @@ fn wall_height(g: &CellField, walls: &Walls, q: [isize; 3], a: Axis, u: isize) -
             _ => inside[i] = q[i],
         }
     }
-    column_height(g, inside, a.index(), u).map(|y| y * grid.h(a) + lift)
+    column_height(g, inside, a.index(), u, walls.tolerance).map(|y| y * grid.h(a) + lift)
 }
 
 /// The height (in cells, from the centre of the level of `c`, towards `u e_a`) of the
@@ -469,14 +490,14 @@ fn wall_height(g: &CellField, walls: &Walls, q: [isize; 3], a: Axis, u: isize) -
 /// is within three cells of the wall — does not spoil the height (Basilisk's bounded
 /// columns, Popinet 2009, § 3.2). The sum equals that of any longer column of full
 /// cells below and empty cells above, e.g. the 7-cell column of the same paper.
-fn column_height(g: &CellField, c: [isize; 3], a: usize, u: isize) -> Option<f64> {
+fn column_height(g: &CellField, c: [isize; 3], a: usize, u: isize, tol: f64) -> Option<f64> {
     let at = |j: isize| {
         let mut q = c;
         q[a] += u * j;
         gamma_at(g, q)
     };
-    let full = |v: f64| v >= 1.0 - INTERFACE_TOLERANCE;
-    let empty = |v: f64| v <= INTERFACE_TOLERANCE;
+    let full = |v: f64| v >= 1.0 - tol;
+    let empty = |v: f64| v <= tol;
     let g0 = at(0);
     // Towards the liquid: the first full cell; an empty one only before any liquid.
     let (mut lo, mut wet) = (0, !empty(g0));

@@ -193,6 +193,7 @@ pub fn capillary_dt(mixture: &Mixture, coefficient: f64, h: f64) -> f64 {
 #[derive(Debug, Clone)]
 pub struct SurfaceForce {
     params: SurfaceTension,
+    tolerance: f64,
     work: Work,
     kappa: CellField,
     force: StaggeredVector,
@@ -236,10 +237,33 @@ impl SurfaceForce {
         };
         Ok(SurfaceForce {
             params,
+            tolerance: height::INTERFACE_TOLERANCE,
             work,
             kappa: CellField::zeros(grid),
             force: StaggeredVector::zeros(grid),
         })
+    }
+
+    /// The same with the interface tolerance `tolerance` of the interface scheme
+    /// ([`crate::InterfaceScheme::interface_tolerance`]; default
+    /// [`height::INTERFACE_TOLERANCE`]): the height functions and the interface cells
+    /// of the face force read γ with it. Errors unless `0 ≤ tolerance < 0.5`.
+    pub fn with_interface_tolerance(mut self, tolerance: f64) -> Result<SurfaceForce, FlowError> {
+        if !(0.0..0.5).contains(&tolerance) {
+            return Err(FlowError::InvalidInput(format!(
+                "interface tolerance {tolerance}; expected a liquid fraction in [0, 0.5)"
+            )));
+        }
+        self.tolerance = tolerance;
+        if let Work::Heights(hf) = &mut self.work {
+            *hf = hf.clone().with_tolerance(tolerance);
+        }
+        Ok(self)
+    }
+
+    /// The interface tolerance.
+    pub fn interface_tolerance(&self) -> f64 {
+        self.tolerance
     }
 
     /// The parameters.
@@ -280,7 +304,9 @@ impl SurfaceForce {
         };
         fill_ghosts(&mut self.kappa, boundaries, time, zero_gradient)?;
         let sigma = self.params.coefficient;
-        let only = self.params.curvature == CurvatureMethod::HeightFunction;
+        // Interface cells by the tolerance (height functions); `None`: every cell.
+        let only =
+            (self.params.curvature == CurvatureMethod::HeightFunction).then_some(self.tolerance);
         force_axis(filled, &self.kappa, sigma, only, &mut self.force.x);
         force_axis(filled, &self.kappa, sigma, only, &mut self.force.y);
         force_axis(filled, &self.kappa, sigma, only, &mut self.force.z);
@@ -309,13 +335,13 @@ impl SurfaceForce {
 }
 
 /// `σ κ_f (γ_c − γ_{c−e})/h` on the faces normal to `L::AXIS`, `κ_f = (κ_{c−e} + κ_c)/2`,
-/// or with `interface_only` the mean over those of the two cells that are interface
-/// cells (both cells' mean where neither is).
+/// or with `interface_only` (the interface tolerance) the mean over those of the two
+/// cells that are interface cells (both cells' mean where neither is).
 fn force_axis<L: FaceLocation>(
     gamma: &CellField,
     kappa: &CellField,
     sigma: f64,
-    interface_only: bool,
+    interface_only: Option<f64>,
     out: &mut Field<L>,
 ) {
     let axis: Axis = L::AXIS;
@@ -334,12 +360,11 @@ fn force_axis<L: FaceLocation>(
             return 0.0;
         }
         let (k_hi, k_lo) = (kappa.get(i, j, k), kappa.get(lo[0], lo[1], lo[2]));
-        let kf = match (
-            interface_only && height::is_interface(g_hi),
-            interface_only && height::is_interface(g_lo),
-        ) {
-            (true, false) => k_hi,
-            (false, true) => k_lo,
+        let kf = match interface_only
+            .map(|t| (height::is_interface(g_hi, t), height::is_interface(g_lo, t)))
+        {
+            Some((true, false)) => k_hi,
+            Some((false, true)) => k_lo,
             _ => 0.5 * (k_hi + k_lo),
         };
         sigma * kf * dg * inv_h

@@ -166,9 +166,22 @@ impl GeometricScheme {
     }
 }
 
+/// The interface tolerance of the geometric scheme
+/// ([`InterfaceScheme::interface_tolerance`]). Away from the interface its γ is 0 or 1
+/// to round-off, so the height functions may treat every fraction above 1e-10 as
+/// interface. With the algebraic scheme's 1e-6, cells of the 3-D static drop whose γ
+/// crossed 1e-6 switched their curvature and force on and off, and the currents stayed
+/// at 1e-6 √(σ/ρD) instead of decaying (32³, La = 12 000; they fall below 1e-9 with
+/// 1e-10).
+pub const SHARP_INTERFACE_TOLERANCE: f64 = 1e-10;
+
 impl InterfaceScheme for GeometricScheme {
     fn name(&self) -> &'static str {
         "geometric"
+    }
+
+    fn interface_tolerance(&self) -> f64 {
+        SHARP_INTERFACE_TOLERANCE
     }
 
     fn advance(
