@@ -575,8 +575,10 @@ fn capillary_limit_formula() {
 
 /// The interface tolerance: a fraction of 1e-8 beside a circle is debris for the
 /// default 1e-6 and an interface cell for the geometric scheme's 1e-10, and each
-/// scheme hands its own to the surface force (at 1e-6 the 3-D static drop's currents
-/// stayed at 1e-6 instead of decaying below 1e-9, case `interface/static-drop`).
+/// scheme hands its own to the surface force (geometric 1e-10: at 1e-6 the 3-D static
+/// drop's currents stayed at 1e-6 instead of decaying below 1e-9, case
+/// `interface/static-drop`; algebraic 1e-2: at 1e-6 its tails spoilt the rising bubble,
+/// case `interface/rising-bubble`).
 #[test]
 fn interface_tolerance_follows_the_scheme() {
     let g = Grid::from_extent([0.0; 3], [1.0, 1.0 / 32.0, 1.0], [32, 1, 32]).unwrap();
@@ -608,6 +610,25 @@ fn interface_tolerance_follows_the_scheme() {
     assert_eq!(
         force.interface_tolerance(),
         sluice_vof::interface::geometric::SHARP_INTERFACE_TOLERANCE
+    );
+    let mut alg = TwoPhaseModel::algebraic(
+        &g,
+        Boundaries::walls(&g),
+        *m.mixture(),
+        FlowParams::default(),
+        sluice_vof::AlgebraicParams::default(),
+        &gamma,
+    )
+    .unwrap();
+    alg.set_surface_tension(SurfaceTension {
+        coefficient: 1.0,
+        curvature: CurvatureMethod::HeightFunction,
+        ..SurfaceTension::default()
+    })
+    .unwrap();
+    assert_eq!(
+        alg.surface_force().unwrap().interface_tolerance(),
+        sluice_vof::interface::SMEARED_INTERFACE_TOLERANCE
     );
     let err = sluice_vof::surface_tension::SurfaceForce::new(
         &g,

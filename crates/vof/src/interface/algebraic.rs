@@ -281,9 +281,24 @@ fn fluxes_axis<L: FaceLocation>(
     });
 }
 
+/// The interface tolerance of the algebraic scheme
+/// ([`InterfaceScheme::interface_tolerance`]): its γ falls off over a few cells, and
+/// the tails beyond 1 % are not interface. The height-function columns then run from
+/// γ ≥ 0.99 to γ ≤ 0.01 and ignore the rest of the tail (height error ≲ 0.01 h). With
+/// 1e-6 every tail cell was an interface cell: their heights failed, the fitted
+/// fallback read the tails' PLIC fragments, and Hysing's case 1 rose 34 % too fast at
+/// h = 1/80 (2.3 % low circularity without the fit). With 1e-2: u_max −0.26 %,
+/// circularity +0.35 %, z_c(3) +0.04 % at 1/80 and ≤ 0.11 % at 1/160 (validation
+/// case `interface/rising-bubble`).
+pub const SMEARED_INTERFACE_TOLERANCE: f64 = 1e-2;
+
 impl InterfaceScheme for AlgebraicScheme {
     fn name(&self) -> &'static str {
         "algebraic"
+    }
+
+    fn interface_tolerance(&self) -> f64 {
+        SMEARED_INTERFACE_TOLERANCE
     }
 
     fn advance(

@@ -24,7 +24,7 @@ mod algebraic;
 pub mod geometric;
 pub mod limiter;
 
-pub use algebraic::{AlgebraicParams, AlgebraicScheme};
+pub use algebraic::{AlgebraicParams, AlgebraicScheme, SMEARED_INTERFACE_TOLERANCE};
 pub use geometric::{GeometricParams, GeometricScheme, NormalMethod};
 
 use sluice_mesh::{Boundaries, CellField, FaceLocation, Field, Grid, PatchKind, StaggeredVector};
@@ -86,10 +86,12 @@ pub trait InterfaceScheme: Send + std::fmt::Debug {
 
     /// The liquid fraction `ε` below which a cell counts as empty, and above `1 − ε` as
     /// full, wherever the interface geometry is read from γ (the height functions and
-    /// the interface cells of the face force, [`crate::surface_tension`]): the level of
-    /// the debris the scheme leaves beside the interface. The default,
+    /// the interface cells of the face force, [`crate::surface_tension`]): the level
+    /// below which the scheme's γ beside the interface is debris or tail. The default is
     /// [`INTERFACE_TOLERANCE`](crate::surface_tension::height::INTERFACE_TOLERANCE)
-    /// (1e-6), suits the smeared tails of an algebraic scheme.
+    /// (1e-6); the geometric scheme states 1e-10
+    /// ([`geometric::SHARP_INTERFACE_TOLERANCE`]), the algebraic one 1e-2
+    /// ([`SMEARED_INTERFACE_TOLERANCE`]).
     fn interface_tolerance(&self) -> f64 {
         crate::surface_tension::height::INTERFACE_TOLERANCE
     }
