@@ -58,30 +58,35 @@ fn viscous_axis<'a, L: FaceLocation>(u: &'a FaceVelocity, mu: &'a CellField, out
                 }
             } else {
                 let ub = comps[b];
-                // Edges at b-face index f_b + lo, lo = 0 (low) and 1 (high): μ_e the
-                // mean of the four cells around the edge.
-                let mu = [-1, 0, 1].map(|s| {
-                    (
-                        line(m, offset(&[(b, s)])),
-                        line(m, offset(&[(b, s), (a, -1)])),
-                    )
-                });
-                let u_a = [-1, 0, 1].map(|s| line(ua, offset(&[(b, s)])));
-                let u_b = [0, 1].map(|s| {
-                    (
-                        line(ub, offset(&[(b, s)])),
-                        line(ub, offset(&[(b, s), (a, -1)])),
-                    )
-                });
+                // Edges at b-face index f_b (low) and f_b + 1 (high): μ_e the mean of
+                // the four cells around the edge, τ_ab = μ_e (∂_b u_a + ∂_a u_b).
+                let (m_m, m_0, m_p) = (
+                    line(m, offset(&[(b, -1)])),
+                    line(m, [0; 3]),
+                    line(m, offset(&[(b, 1)])),
+                );
+                let (ma_m, ma_0, ma_p) = (
+                    line(m, offset(&[(b, -1), (a, -1)])),
+                    line(m, offset(&[(a, -1)])),
+                    line(m, offset(&[(b, 1), (a, -1)])),
+                );
+                let (ua_m, ua_0, ua_p) = (
+                    line(ua, offset(&[(b, -1)])),
+                    line(ua, [0; 3]),
+                    line(ua, offset(&[(b, 1)])),
+                );
+                let (ub_0, uba_0, ub_1, uba_1) = (
+                    line(ub, [0; 3]),
+                    line(ub, offset(&[(a, -1)])),
+                    line(ub, offset(&[(b, 1)])),
+                    line(ub, offset(&[(b, 1), (a, -1)])),
+                );
                 for (i, v) in o.iter_mut().enumerate() {
-                    let tau = |lo: usize| {
-                        let (e, below) = (mu[lo + 1], mu[lo]);
-                        let mu_e = 0.25 * (e.0[i] + below.0[i] + e.1[i] + below.1[i]);
-                        let dua = (u_a[lo + 1][i] - u_a[lo][i]) / h[b];
-                        let dub = (u_b[lo].0[i] - u_b[lo].1[i]) / h[a];
-                        mu_e * (dua + dub)
-                    };
-                    *v += (tau(1) - tau(0)) / h[b];
+                    let mu_hi = 0.25 * (m_p[i] + m_0[i] + ma_p[i] + ma_0[i]);
+                    let tau_hi = mu_hi * ((ua_p[i] - ua_0[i]) / h[b] + (ub_1[i] - uba_1[i]) / h[a]);
+                    let mu_lo = 0.25 * (m_0[i] + m_m[i] + ma_0[i] + ma_m[i]);
+                    let tau_lo = mu_lo * ((ua_0[i] - ua_m[i]) / h[b] + (ub_0[i] - uba_0[i]) / h[a]);
+                    *v += (tau_hi - tau_lo) / h[b];
                 }
             }
         }
@@ -151,46 +156,46 @@ fn rate_axis<L: FaceLocation>(mu: &CellField, isr: &FaceVelocity, rho: &Field<L>
         let r_f = ln(a, [0; 3]);
         let (r_lo, r_hi) = (ln(a, offset(&[(a, -1)])), ln(a, offset(&[(a, 1)])));
         let (mu_lo, mu_hi) = (lm(offset(&[(a, -1)])), lm([0; 3]));
-        // Per transverse axis b: the four cells around each of the two b-edges, u_a's
-        // neighbours across them and the four b-faces around them.
-        let across = [0, 1, 2].map(|b| {
-            (b != a && active[b]).then(|| {
-                (
-                    [-1, 0, 1].map(|s| (lm(offset(&[(b, s)])), lm(offset(&[(b, s), (a, -1)])))),
-                    (ln(a, offset(&[(b, -1)])), ln(a, offset(&[(b, 1)]))),
-                    [0, 1].map(|s| (ln(b, offset(&[(b, s)])), ln(b, offset(&[(b, s), (a, -1)])))),
-                )
-            })
-        });
         let na = 2.0 / (h[a] * h[a]);
+        // 1/√ρ_f, and √(ρ_f/ρ_g) of a sample holding 1/√ρ_g (1 where it holds none).
+        let weight = |i: usize, w: f64| if w > 0.0 { (1.0 / r_f[i]) * w } else { 1.0 };
+        // Normal stress: 2μ/h_a² to the neighbours along a, through the two cells.
+        let mut diag: Vec<f64> = (0..n).map(|i| na * (mu_lo[i] + mu_hi[i])).collect();
+        let mut offd: Vec<f64> = (0..n)
+            .map(|i| na * (mu_lo[i] * weight(i, r_lo[i]) + mu_hi[i] * weight(i, r_hi[i])))
+            .collect();
+        for b in (0..3).filter(|&b| b != a && active[b]) {
+            // The four cells around each of the two b-edges (low at s = −1, 0; high at
+            // s = 0, 1), u_a's neighbours across them and the four b-faces around them.
+            let (c_m, c_0, c_p) = (lm(offset(&[(b, -1)])), lm([0; 3]), lm(offset(&[(b, 1)])));
+            let (ca_m, ca_0, ca_p) = (
+                lm(offset(&[(b, -1), (a, -1)])),
+                lm(offset(&[(a, -1)])),
+                lm(offset(&[(b, 1), (a, -1)])),
+            );
+            let (ra_lo, ra_hi) = (ln(a, offset(&[(b, -1)])), ln(a, offset(&[(b, 1)])));
+            let (fb_0, fba_0, fb_1, fba_1) = (
+                ln(b, [0; 3]),
+                ln(b, offset(&[(a, -1)])),
+                ln(b, offset(&[(b, 1)])),
+                ln(b, offset(&[(b, 1), (a, -1)])),
+            );
+            let nb = 1.0 / (h[b] * h[b]);
+            let nab = 1.0 / (h[a] * h[b]);
+            for (i, (d, o)) in diag.iter_mut().zip(offd.iter_mut()).enumerate() {
+                let e_lo = 0.25 * (c_0[i] + c_m[i] + ca_0[i] + ca_m[i]);
+                let e_hi = 0.25 * (c_p[i] + c_0[i] + ca_p[i] + ca_0[i]);
+                // Shear of u_a along b: the neighbours of f across its two b-edges.
+                *d += nb * (e_lo + e_hi);
+                *o += nb * (e_lo * weight(i, ra_lo[i]) + e_hi * weight(i, ra_hi[i]));
+                // Cross coupling to u_b on the four b-faces around those edges.
+                *o += nab * e_lo * (weight(i, fb_0[i]) + weight(i, fba_0[i]));
+                *o += nab * e_hi * (weight(i, fb_1[i]) + weight(i, fba_1[i]));
+            }
+        }
         let mut best = f64::NEG_INFINITY;
         for i in 0..n {
-            let sqrt_f = 1.0 / r_f[i];
-            // √(ρ_f/ρ_g) of a sample holding 1/√ρ_g (1 where it holds none).
-            let weight = |w: f64| if w > 0.0 { sqrt_f * w } else { 1.0 };
-            // Normal stress: 2μ/h_a² to the neighbours along a, through the two cells.
-            let mut diag = na * (mu_lo[i] + mu_hi[i]);
-            let mut offd = na * (mu_lo[i] * weight(r_lo[i]) + mu_hi[i] * weight(r_hi[i]));
-            for (b, t) in across.iter().enumerate() {
-                let Some((cells, (ra_lo, ra_hi), faces)) = t else {
-                    continue;
-                };
-                let edge = |lo: usize| {
-                    let (e, below) = (cells[lo + 1], cells[lo]);
-                    0.25 * (e.0[i] + below.0[i] + e.1[i] + below.1[i])
-                };
-                let (e_lo, e_hi) = (edge(0), edge(1));
-                let nb = 1.0 / (h[b] * h[b]);
-                // Shear of u_a along b: the neighbours of f across its two b-edges.
-                diag += nb * (e_lo + e_hi);
-                offd += nb * (e_lo * weight(ra_lo[i]) + e_hi * weight(ra_hi[i]));
-                // Cross coupling to u_b on the four b-faces around those edges.
-                let nab = 1.0 / (h[a] * h[b]);
-                for (lo, mu_e) in [(0, e_lo), (1, e_hi)] {
-                    offd += nab * mu_e * (weight(faces[lo].0[i]) + weight(faces[lo].1[i]));
-                }
-            }
-            best = best.max((diag + offd) / rho_f[i]);
+            best = best.max((diag[i] + offd[i]) / rho_f[i]);
         }
         best
     })
