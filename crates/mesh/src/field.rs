@@ -343,6 +343,23 @@ impl<L: Location> Field<L> {
         }
     }
 
+    /// The first interior sample (in the order of [`Field::for_each_interior`]) for
+    /// which `pred(sample)` holds, with its index; `None` when none does. For the
+    /// checks of a step (non-finite or non-positive values): each row is one scan of a
+    /// slice, so the common case, no such sample, costs a comparison or two a sample.
+    pub fn find_interior(&self, pred: impl Fn(Real) -> bool) -> Option<([isize; 3], Real)> {
+        for k in self.interior(Axis::Z) {
+            for j in self.interior(Axis::Y) {
+                let base = self.index(0, j, k);
+                let row = &self.data[base..base + self.n[0]];
+                if let Some(i) = row.iter().position(|&v| pred(v)) {
+                    return Some(([i as isize, j, k], row[i]));
+                }
+            }
+        }
+        None
+    }
+
     /// `fold` over the interior rows along x of each z-slab in parallel (each slab's
     /// rows in order from `init`, `fold(acc, j, k, row)`), the slab results in slab
     /// order.

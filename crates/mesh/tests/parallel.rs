@@ -122,3 +122,29 @@ fn rows_and_lines_address_the_samples_of_get() {
         assert_eq!(rows_max.to_bits(), serial.to_bits(), "{threads} threads");
     }
 }
+
+/// `find_interior` returns the first matching interior sample in the order of
+/// `for_each_interior` (ghosts never match), and `None` when none matches.
+#[test]
+fn find_interior_is_the_first_match_of_the_serial_scan() {
+    let grid = Grid::new([0.0; 3], [7, 4, 6], [0.1, 0.2, 0.3]).unwrap();
+    let mut f = CellField::from_fn(&grid, |p| p.x + 10.0 * p.y + 100.0 * p.z);
+    fill_ghosts(&mut f, &Boundaries::walls(&grid), 0.0, pressure_bc).unwrap();
+    assert_eq!(f.find_interior(|v| v < -1e9), None);
+    for (c, v) in [([3, 2, 4], -1.0), ([5, 1, 4], -2.0), ([6, 3, 0], f64::NAN)] {
+        f.set(c[0], c[1], c[2], v);
+    }
+    // A ghost below the threshold is not interior.
+    f.set(-1, 0, 0, -5.0);
+    let mut first = None;
+    f.for_each_interior(|ijk, v| {
+        if first.is_none() && !(v >= 0.0) {
+            first = Some(ijk);
+        }
+    });
+    let found = f.find_interior(|v| !(v >= 0.0)).unwrap();
+    assert_eq!(Some(found.0), first);
+    assert_eq!(found.0, [6, 3, 0]);
+    assert!(found.1.is_nan());
+    assert_eq!(f.find_interior(|v| v < 0.0), Some(([5, 1, 4], -2.0)));
+}

@@ -167,13 +167,7 @@ type Check = (&'static str, Option<([isize; 3], f64)>);
 
 fn first_non_finite<L: Location>(f: &Field<L>) -> Option<([isize; 3], f64)> {
     // One serial pass, no allocation (the mesh's parallel sum collects slab sums).
-    let mut found = None;
-    f.for_each_interior(|ijk, v| {
-        if found.is_none() && !v.is_finite() {
-            found = Some((ijk, v));
-        }
-    });
-    found
+    f.find_interior(|v| !v.is_finite())
 }
 
 impl FlowModel {
@@ -358,10 +352,11 @@ impl FlowModel {
     ) -> Result<(), FlowError> {
         self.density.copy_from(density)?;
         self.viscosity.copy_from(viscosity)?;
-        let mut bad = false;
-        self.density
-            .for_each_interior(|_, v| bad |= !(v > 0.0 && v.is_finite()));
-        if bad {
+        if self
+            .density
+            .find_interior(|v| !(v > 0.0 && v.is_finite()))
+            .is_some()
+        {
             return Err(FlowError::InvalidInput(
                 "density must be positive and finite in every cell".into(),
             ));

@@ -524,16 +524,12 @@ fn mass_flux_axis<L: FaceLocation>(
 /// The control-volume masses after the step must stay positive: a step far beyond the
 /// interface limit would empty a control volume.
 fn check_positive(m: &StaggeredVector, step: u64) -> Result<(), FlowError> {
-    let mut bad: Option<([isize; 3], f64)> = None;
-    let mut scan = |ijk: [isize; 3], v: f64| {
-        if bad.is_none() && !(v > 0.0 && v.is_finite()) {
-            bad = Some((ijk, v));
-        }
-    };
-    m.x.for_each_interior(&mut scan);
-    m.y.for_each_interior(&mut scan);
-    m.z.for_each_interior(&mut scan);
-    match bad {
+    let bad = |v: f64| !(v > 0.0 && v.is_finite());
+    let found =
+        m.x.find_interior(bad)
+            .or_else(|| m.y.find_interior(bad))
+            .or_else(|| m.z.find_interior(bad));
+    match found {
         None => Ok(()),
         Some((sample, value)) if !value.is_finite() => Err(FlowError::NonFinite {
             field: "control-volume mass",

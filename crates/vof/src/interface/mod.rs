@@ -153,23 +153,21 @@ fn inflow_axis<L: FaceLocation>(field: &Field<L>, boundaries: &Boundaries, dt: f
 /// The extremes of γ after a step, or its first non-finite sample as an error naming
 /// the field, the cell and the step.
 pub(crate) fn check_finite(gamma: &CellField, step: u64) -> Result<(f64, f64), FlowError> {
-    let mut found = None;
-    let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
-    gamma.for_each_interior(|ijk, v| {
-        if found.is_none() && !v.is_finite() {
-            found = Some((ijk, v));
-        }
-        min = min.min(v);
-        max = max.max(v);
-    });
-    match found {
+    match gamma.find_interior(|v| !v.is_finite()) {
         Some((sample, value)) => Err(FlowError::NonFinite {
             field: "liquid fraction",
             sample,
             step,
             value,
         }),
-        None => Ok((min, max)),
+        None => {
+            let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+            gamma.for_each_interior(|_, v| {
+                min = min.min(v);
+                max = max.max(v);
+            });
+            Ok((min, max))
+        }
     }
 }
 
