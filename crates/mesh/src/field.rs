@@ -346,13 +346,18 @@ impl<L: Location> Field<L> {
     /// The first interior sample (in the order of [`Field::for_each_interior`]) for
     /// which `pred(sample)` holds, with its index; `None` when none does. For the
     /// checks of a step (non-finite or non-positive values): each row is one scan of a
-    /// slice, so the common case, no such sample, costs a comparison or two a sample.
+    /// slice, so the common case, no such sample, costs a comparison or two a sample
+    /// (`pred` should be free of side effects: a matching row is scanned twice).
     pub fn find_interior(&self, pred: impl Fn(Real) -> bool) -> Option<([isize; 3], Real)> {
         for k in self.interior(Axis::Z) {
             for j in self.interior(Axis::Y) {
                 let base = self.index(0, j, k);
                 let row = &self.data[base..base + self.n[0]];
-                if let Some(i) = row.iter().position(|&v| pred(v)) {
+                // A fold without early exit, which the compiler can vectorise; the
+                // position only where the row holds a match.
+                if row.iter().fold(false, |any, &v| any | pred(v))
+                    && let Some(i) = row.iter().position(|&v| pred(v))
+                {
                     return Some(([i as isize, j, k], row[i]));
                 }
             }

@@ -110,22 +110,49 @@ fn predict_axis<L: FaceLocation>(
     let mass = t.mass.map(|(o, n)| (pick(o), pick(n)));
     let g = t.gravity[a];
     star.copy_from(u).expect("same grid");
-    star.par_set_interior(|[i, j, k]| {
-        let un = u.get(i, j, k);
-        if mask.get(i, j, k) == 0.0 {
-            return un;
+    star.par_rows_mut(|j, k, row| {
+        let n = row.len();
+        let at = |f| row_of(f, j, k, n);
+        let (u0, m, ad, vi, rh) = (at(u), at(mask), at(adv), at(visc), at(rho));
+        let src = src.map(at);
+        let imp = imp.map(at);
+        let eps = eps.map(|(o, e)| (at(o), at(e)));
+        let mass = mass.map(|(o, e)| (at(o), at(e)));
+        for (i, v) in row.iter_mut().enumerate() {
+            let un = u0[i];
+            if m[i] == 0.0 {
+                *v = un;
+                continue;
+            }
+            let r = rh[i];
+            let (e_old, e_new) = eps.map_or((1.0, 1.0), |(o, e)| (o[i], e[i]));
+            let kf = imp.map_or(0.0, |f| f[i]);
+            let force = src.map_or(0.0, |s| s[i]);
+            *v = if let Some((m_old, m_new)) = mass {
+                let rhs = -ad[i] + e_old * vi[i] + r * g + force;
+                (m_old[i] * un + dt * rhs) / (m_new[i] + dt * kf)
+            } else {
+                let rhs = -r * ad[i] + e_old * vi[i] + r * g + force;
+                (e_old * un + dt * rhs / r) / (e_new + dt * kf / r)
+            };
         }
-        let r = rho.get(i, j, k);
-        let (e_old, e_new) = eps.map_or((1.0, 1.0), |(o, n)| (o.get(i, j, k), n.get(i, j, k)));
-        let kf = imp.map_or(0.0, |f| f.get(i, j, k));
-        let force = src.map_or(0.0, |s| s.get(i, j, k));
-        if let Some((m_old, m_new)) = mass {
-            let rhs = -adv.get(i, j, k) + e_old * visc.get(i, j, k) + r * g + force;
-            return (m_old.get(i, j, k) * un + dt * rhs) / (m_new.get(i, j, k) + dt * kf);
-        }
-        let rhs = -r * adv.get(i, j, k) + e_old * visc.get(i, j, k) + r * g + force;
-        (e_old * un + dt * rhs / r) / (e_new + dt * kf / r)
     });
+}
+
+/// `out = a b` sample by sample, by rows.
+fn product_axis<L: FaceLocation>(a: &Field<L>, b: &Field<L>, out: &mut Field<L>) {
+    out.par_rows_mut(|j, k, row| {
+        let n = row.len();
+        let (a, b) = (row_of(a, j, k, n), row_of(b, j, k, n));
+        for (i, v) in row.iter_mut().enumerate() {
+            *v = a[i] * b[i];
+        }
+    });
+}
+
+/// The interior samples of row `(j, k)` of `f` (`n` of them).
+fn row_of<L: FaceLocation>(f: &Field<L>, j: isize, k: isize, n: usize) -> &[f64] {
+    f.line(0, j, k, n)
 }
 
 /// The pressure coefficient `β = ε_f² / (ρ_f ε_f + Δt K_f)` on every face.
@@ -166,10 +193,16 @@ fn coefficient_axis<L: FaceLocation>(
     dt: f64,
     beta: &mut Field<L>,
 ) {
-    beta.par_set_interior(|[i, j, k]| {
-        let e = eps.map_or(1.0, |f| f.get(i, j, k));
-        let kf = imp.map_or(0.0, |f| f.get(i, j, k));
-        e * e / (rho.get(i, j, k) * e + dt * kf)
+    beta.par_rows_mut(|j, k, row| {
+        let n = row.len();
+        let r = rho.line(0, j, k, n);
+        let eps = eps.map(|f| f.line(0, j, k, n));
+        let imp = imp.map(|f| f.line(0, j, k, n));
+        for (i, v) in row.iter_mut().enumerate() {
+            let e = eps.map_or(1.0, |f| f[i]);
+            let kf = imp.map_or(0.0, |f| f[i]);
+            *v = e * e / (r[i] * e + dt * kf);
+        }
     });
 }
 
@@ -226,22 +259,25 @@ fn correct_axis<L: FaceLocation>(
     dt: f64,
     u: &mut Field<L>,
 ) {
-    u.par_set_interior(|[i, j, k]| {
-        let s = star.get(i, j, k);
-        if mask.get(i, j, k) == 0.0 {
-            return s;
+    u.par_rows_mut(|j, k, row| {
+        let n = row.len();
+        let at = |f| row_of(f, j, k, n);
+        let (st, gr, be, m) = (at(star), at(grad), at(beta), at(mask));
+        let eps = eps.map(at);
+        for (i, v) in row.iter_mut().enumerate() {
+            *v = if m[i] == 0.0 {
+                st[i]
+            } else {
+                let e = eps.map_or(1.0, |f| f[i]);
+                st[i] - dt * be[i] / e * gr[i]
+            };
         }
-        let e = eps.map_or(1.0, |f| f.get(i, j, k));
-        s - dt * beta.get(i, j, k) / e * grad.get(i, j, k)
     });
 }
 
 /// `φ = ε_f u` on every face (the volume flux per unit area, m s⁻¹).
 pub fn face_flux(u: &FaceVelocity, eps: &StaggeredVector, out: &mut FaceVelocity) {
-    out.x
-        .par_set_interior(|[i, j, k]| eps.x.get(i, j, k) * u.x.get(i, j, k));
-    out.y
-        .par_set_interior(|[i, j, k]| eps.y.get(i, j, k) * u.y.get(i, j, k));
-    out.z
-        .par_set_interior(|[i, j, k]| eps.z.get(i, j, k) * u.z.get(i, j, k));
+    product_axis(&eps.x, &u.x, &mut out.x);
+    product_axis(&eps.y, &u.y, &mut out.y);
+    product_axis(&eps.z, &u.z, &mut out.z);
 }

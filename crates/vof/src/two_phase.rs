@@ -518,7 +518,13 @@ fn mass_flux_axis<L: FaceLocation>(
     delta_rho: f64,
     out: &mut Field<L>,
 ) {
-    out.par_set_interior(|[i, j, k]| rho_gas * phi.get(i, j, k) + delta_rho * liquid.get(i, j, k));
+    out.par_rows_mut(|j, k, row| {
+        let n = row.len();
+        let (phi, liquid) = (phi.line(0, j, k, n), liquid.line(0, j, k, n));
+        for (i, v) in row.iter_mut().enumerate() {
+            *v = rho_gas * phi[i] + delta_rho * liquid[i];
+        }
+    });
 }
 
 /// The control-volume masses after the step must stay positive: a step far beyond the
