@@ -136,13 +136,15 @@ fn find_interior_is_the_first_match_of_the_serial_scan() {
     }
     // A ghost below the threshold is not interior.
     f.set(-1, 0, 0, -5.0);
+    // Negative or NaN.
+    let bad = |v: f64| v < 0.0 || v.is_nan();
     let mut first = None;
     f.for_each_interior(|ijk, v| {
-        if first.is_none() && !(v >= 0.0) {
+        if first.is_none() && bad(v) {
             first = Some(ijk);
         }
     });
-    let found = f.find_interior(|v| !(v >= 0.0)).unwrap();
+    let found = f.find_interior(bad).unwrap();
     assert_eq!(Some(found.0), first);
     assert_eq!(found.0, [6, 3, 0]);
     assert!(found.1.is_nan());
