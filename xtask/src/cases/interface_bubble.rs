@@ -39,9 +39,12 @@
 //!
 //! Measured at h = 1/80 (release, 2 shared cores, u_max / min circularity / z_c(3)
 //! against 0.2417 / 0.9013 / 1.0818): algebraic + CSF 0.2405 / 0.9021 / 1.0778,
-//! geometric + CSF 0.2412 / 0.8993 / 1.0791, geometric + HF 0.2418 / 0.8988 / 1.0810,
-//! all inside the windows; algebraic + HF 0.2409 / 0.8781 / 1.0695 misses the
-//! circularity (−2.6 %) and centroid (−1.1 %) windows, so the full case fails on it.
+//! geometric + CSF 0.2411 / 0.8992 / 1.0791, geometric + HF 0.2417 / 0.8987 / 1.0809,
+//! algebraic + HF 0.2410 / 0.9044 / 1.0821, all inside the windows. Algebraic + HF
+//! needs the scheme's interface tolerance of 1e-2
+//! (`sluice_vof::interface::SMEARED_INTERFACE_TOLERANCE`): with 1e-6 the height
+//! functions read MULES's tails and it missed the circularity (−2.6 %) and centroid
+//! (−1.1 %) windows.
 //! At 1/40 the algebraic + CSF run wrinkles its trailing corners after t ≈ 1.9, so its
 //! circularity falls to 0.834 at t = 3 instead of recovering to 0.92.
 //!
