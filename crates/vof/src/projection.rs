@@ -195,9 +195,10 @@ fn coefficient_axis<L: FaceLocation>(
 ) {
     beta.par_rows_mut(|j, k, row| {
         let n = row.len();
-        let r = rho.line(0, j, k, n);
-        let eps = eps.map(|f| f.line(0, j, k, n));
-        let imp = imp.map(|f| f.line(0, j, k, n));
+        let at = |f| row_of(f, j, k, n);
+        let r = at(rho);
+        let eps = eps.map(at);
+        let imp = imp.map(at);
         for (i, v) in row.iter_mut().enumerate() {
             let e = eps.map_or(1.0, |f| f[i]);
             let kf = imp.map_or(0.0, |f| f[i]);

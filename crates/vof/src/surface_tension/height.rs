@@ -179,8 +179,13 @@ impl HeightCurvature {
     /// columns, and only cells in between get a curvature. A scheme states its own
     /// ([`crate::InterfaceScheme::interface_tolerance`]).
     pub fn with_tolerance(mut self, tolerance: f64) -> HeightCurvature {
-        self.tolerance = tolerance;
+        self.set_tolerance(tolerance);
         self
+    }
+
+    /// Sets the interface tolerance in place ([`HeightCurvature::with_tolerance`]).
+    pub fn set_tolerance(&mut self, tolerance: f64) {
+        self.tolerance = tolerance;
     }
 
     /// The interface tolerance.

@@ -256,7 +256,7 @@ impl SurfaceForce {
         }
         self.tolerance = tolerance;
         if let Work::Heights(hf) = &mut self.work {
-            *hf = hf.clone().with_tolerance(tolerance);
+            hf.set_tolerance(tolerance);
         }
         Ok(self)
     }
