@@ -10,9 +10,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sluice_mesh::{Axis, Boundaries, CellField, FaceVelocity, Grid, PatchKind, Side, Vec3};
 use sluice_vof::{
-    AlgebraicParams, FlowModel, FlowParams, Fluid, Forcing, GeometricParams, Mixture, NormalMethod,
-    PcgSolver, PoissonOperator, PreconditionerKind, PressureSolver, SolveParams, TimeStepControl,
-    TwoPhaseModel,
+    AlgebraicParams, CurvatureMethod, FlowModel, FlowParams, Fluid, Forcing, GeometricParams,
+    Mixture, NormalMethod, PcgSolver, PoissonOperator, PreconditionerKind, PressureSolver,
+    SolveParams, SurfaceTension, TimeStepControl, TwoPhaseModel,
 };
 
 use crate::registry::{Case, Chart, Metric, Mode, Outcome, Series};
@@ -55,7 +55,7 @@ pub fn cases() -> Vec<Case> {
         },
         Case {
             name: "fluid/dam-break-2d",
-            description: "Martin & Moyce (1952) dam break, n² = 2: surge front and residual height at three resolutions, raw and with the customary T + 0.175 shift",
+            description: "Martin & Moyce (1952) dam break, n² = 2, water under air with surface tension: surge front and residual height at three resolutions, raw and with the customary T + 0.175 shift",
             quick: true,
             run: dam_break,
         },
@@ -674,9 +674,22 @@ pub(crate) fn martin_moyce_front() -> Result<Vec<(f64, f64)>, String> {
     table(MM_FRONT, "surge front")
 }
 
+/// The surface tension of water against air at 20 °C (N m⁻¹): 72.74 mN/m rounded, the
+/// IAPWS correlation of Vargaftik, Volkov & Voljak (1983, J. Phys. Chem. Ref. Data
+/// 12:817).
+pub(crate) const WATER_AIR_SIGMA: f64 = 0.0728;
+
 /// The dam breaks' tank on grid `g`: no-slip walls with a pressure outlet on top, water
-/// (998.2 kg/m³, 1 mPa s) under air (1.2 kg/m³, 18.5 µPa s), gravity, CFL 0.3.
-pub(crate) fn dam_break_setup(g: &Grid) -> Result<(Boundaries, Mixture, FlowParams), String> {
+/// (998.2 kg/m³, 1 mPa s) under air (1.2 kg/m³, 18.5 µPa s), gravity, CFL 0.3, and
+/// the surface tension of water against air ([`WATER_AIR_SIGMA`]) with height-function
+/// curvature and neutral (90°) walls.
+///
+/// Surface tension matters at the surge's nose, a few millimetres thick, where the
+/// Bond number `ρ g d²/σ` is of order one: without it the front runs 2.6 % faster than
+/// Martin & Moyce's at a/40 (dZ/dT 1.358 against 1.324), with it 0.3 % (1.328).
+pub(crate) fn dam_break_setup(
+    g: &Grid,
+) -> Result<(Boundaries, Mixture, FlowParams, SurfaceTension), String> {
     let mut d: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::NoSlipWall);
     d[Side::ZMax as usize] = PatchKind::PressureOutlet {
         pressure: 0.0,
@@ -698,7 +711,11 @@ pub(crate) fn dam_break_setup(g: &Grid) -> Result<(Boundaries, Mixture, FlowPara
         cfl: DAM_CFL,
         ..FlowParams::default()
     };
-    Ok((b, mixture, params))
+    let surface = SurfaceTension {
+        curvature: CurvatureMethod::HeightFunction,
+        ..SurfaceTension::csf(WATER_AIR_SIGMA)
+    };
+    Ok((b, mixture, params, surface))
 }
 
 /// Which interface scheme a dam-break run uses.
@@ -740,7 +757,7 @@ pub(crate) fn run_dam_break_at(
     let g = Grid::from_extent([0.0; 3], [nx as f64 * h, 0.01, nz as f64 * h], [nx, 1, nz])
         .map_err(|e| e.to_string())?;
     let gamma = CellField::from_fn(&g, |x| if x.x < a && x.z < 2.0 * a { 1.0 } else { 0.0 });
-    let (b, mixture, mut params) = dam_break_setup(&g)?;
+    let (b, mixture, mut params, surface) = dam_break_setup(&g)?;
     params.cfl = cfl;
     let mut m = match scheme {
         Scheme::Algebraic => {
@@ -759,6 +776,7 @@ pub(crate) fn run_dam_break_at(
         ),
     }
     .map_err(|e| e.to_string())?;
+    m.set_surface_tension(surface).map_err(|e| e.to_string())?;
     let v0 = m.liquid_volume();
     let mut control = TimeStepControl::new(1e-3, 1.2);
     let (t_front, t_height) = ((2.0 * 9.81 / a).sqrt(), (9.81 / a).sqrt());
@@ -884,15 +902,13 @@ fn dam_break(mode: Mode) -> Result<Outcome, String> {
         ));
         let m =
             Metric::new(format!("{tag}-mean-dZ-shifted"), dz_shift, "1", src_front).reference(0.0);
-        // Window 0.1 at the finest grid: the table's Z values are read on a 1/9 grid
-        // (±0.056 per point), so 0.1 is about one reading step. The project's goal is
-        // 0.05; measured: a/10 0.046, a/20 0.075, a/40 0.085 — the finer the grid, the
-        // further the front runs ahead of the experiment, so the goal is missed at a/20
-        // and a/40. interFoam on the same case (`cargo xtask bench fluid/interfoam`)
-        // gives 0.053, 0.051, 0.049 at its tutorial Courant number 1 but 0.061 and 0.070
-        // at a/10 and a/20 at sluice's 0.3: most of its lead is the damping of its
-        // larger steps. The geometric scheme gives the same figures as this one.
-        metrics.push(if idx == finest { m.upper(0.1) } else { m });
+        // Window 0.05 at the finest grid, the project's goal (interFoam reaches about
+        // that on similar grids). Measured a/10, a/20, a/40: 0.033, 0.041, 0.044. Without
+        // surface tension the front ran ahead of the experiment and the finer the grid
+        // the further: 0.046, 0.075, 0.085 (interFoam without it: 0.061 and 0.070 at
+        // a/10 and a/20 at sluice's Courant number 0.3, 0.053 and 0.051 at its
+        // tutorial's 1). The table's Z values are read on a 1/9 grid (±0.056 a point).
+        metrics.push(if idx == finest { m.upper(0.05) } else { m });
         let speed = front_speed(&r.front);
         let speed_ref = front_speed(&front_ref);
         let m = Metric::new(
@@ -905,12 +921,11 @@ fn dam_break(mode: Mode) -> Result<Outcome, String> {
         // Window ±5 % at the finest grid: the table's Z is read on a 1/9 grid, which
         // leaves the slope of its nine points over ΔT = 1.5 uncertain by about 3 %. The
         // speed does not depend on the gate's opening time, so it tests the flow where
-        // the shifted error mostly tests the shift. Measured at a/10, a/20, a/40: 1.345,
-        // 1.339, 1.358 against the experiment's 1.324 (+1.6 %, +1.1 %, +2.6 %);
-        // interFoam with the tutorial's settings 1.268 and 1.282 at a/20 and a/40
-        // (−4.2 %, −3.2 %). Its slower front is what puts it nearer the experiment at
-        // the fixed shift: with the shift fitted to each code, sluice's mean |ΔZ| is
-        // 0.031 and 0.029 (shifts 0.23, 0.24), interFoam's 0.052 and 0.049 (0.19, 0.17).
+        // the shifted error mostly tests the shift. Measured at a/10, a/20, a/40: 1.328,
+        // 1.322, 1.328 against the experiment's 1.324 (+0.3 %, −0.2 %, +0.3 %); without
+        // surface tension 1.345, 1.339, 1.358 (+1.6 %, +1.1 %, +2.6 %). With the shift
+        // fitted, sluice's mean |ΔZ| is 0.027, 0.032, 0.032 (shifts 0.19, 0.195, 0.20,
+        // near the customary 0.175).
         metrics.push(if idx == finest {
             m.lower(0.95 * speed_ref).upper(1.05 * speed_ref)
         } else {

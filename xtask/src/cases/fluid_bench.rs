@@ -97,10 +97,11 @@ fn dam_break_3d_run(h: f64, steps: usize) -> Result<[Figure; 2], String> {
     let n = [0.2, 0.1, 0.3].map(|l: f64| (l / h).round() as usize);
     let g = Grid::from_extent([0.0; 3], [0.2, 0.1, 0.3], n).map_err(|e| e.to_string())?;
     let gamma = CellField::from_fn(&g, |x| if x.x < 0.05 && x.z < 0.1 { 1.0 } else { 0.0 });
-    let (b, mixture, params) = dam_break_setup(&g)?;
+    let (b, mixture, params, surface) = dam_break_setup(&g)?;
     let mut m =
         TwoPhaseModel::algebraic(&g, b, mixture, params, AlgebraicParams::default(), &gamma)
             .map_err(|e| e.to_string())?;
+    m.set_surface_tension(surface).map_err(|e| e.to_string())?;
     let mut control = TimeStepControl::new(1e-3, 1.2);
     let mut step = |m: &mut TwoPhaseModel| -> Result<f64, String> {
         let dt = control.next(&m.max_dt().all());

@@ -1,8 +1,9 @@
 //! OpenFOAM's interFoam on the Martin & Moyce (1952) dam break, for `cargo xtask bench
 //! fluid`: writes the case (the settings of interFoam's `laminar/damBreak` tutorial of
 //! OpenFOAM v1912 — MULES with `cAlpha` 1, PIMPLE with 3 pressure correctors, PCG/DIC,
-//! `maxCo` = `maxAlphaCo` = 1, or another Courant number — on sluice's tank 8a × 2.5a without the tutorial's
-//! obstacle, water 998.2 kg/m³, air 1.2 kg/m³, no surface tension), runs `blockMesh` and
+//! `maxCo` = `maxAlphaCo` = 1, or another Courant number — on sluice's tank 8a × 2.5a
+//! without the tutorial's obstacle, water 998.2 kg/m³, air 1.2 kg/m³, σ 0.0728 N/m as in
+//! sluice's case, where the tutorial has 0.07), runs `blockMesh` and
 //! `interFoam` serially, and reads back the step count, the CPU time and the surge front
 //! on the floor row of every written time.
 
@@ -10,7 +11,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use super::fluid::{DAM_A, floor_front};
+use super::fluid::{DAM_A, WATER_AIR_SIGMA, floor_front};
 
 /// What an interFoam run gave.
 pub struct FoamRun {
@@ -164,9 +165,10 @@ fn write_case(
             &format!(
                 "phases (water air);\n\
                  water {{ transportModel Newtonian; nu {}; rho 998.2; }}\n\
-                 air {{ transportModel Newtonian; nu {}; rho 1.2; }}\nsigma 0;\n",
+                 air {{ transportModel Newtonian; nu {}; rho 1.2; }}\nsigma {};\n",
                 1.0e-3 / 998.2,
-                1.85e-5 / 1.2
+                1.85e-5 / 1.2,
+                WATER_AIR_SIGMA
             ),
         ),
     );
