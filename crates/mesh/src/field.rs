@@ -301,13 +301,14 @@ impl<L: Location> Field<L> {
     /// in parallel over z-slabs. Ghosts are left as they are.
     pub fn par_rows_mut(&mut self, f: impl Fn(isize, isize, &mut [Real]) + Sync) {
         let (n, g, stride) = (self.n, self.g, self.stride);
-        self.data
+        // The interior slabs sliced out first: rayon's `skip` would spawn a task (and
+        // wake a sleeping worker) on every call to drop the skipped ghost slabs.
+        self.data[g[2] * stride[2]..(g[2] + n[2]) * stride[2]]
             .par_chunks_mut(stride[2])
+            .with_min_len(crate::par::min_slabs(n[0] * n[1]))
             .enumerate()
-            .skip(g[2])
-            .take(n[2])
             .for_each(|(c, chunk)| {
-                let k = c as isize - g[2] as isize;
+                let k = c as isize;
                 for j in 0..n[1] {
                     let row = (j + g[1]) * stride[1] + g[0];
                     f(j as isize, k, &mut chunk[row..row + n[0]]);
@@ -374,13 +375,13 @@ impl<L: Location> Field<L> {
         fold: impl Fn(Real, isize, isize, &[Real]) -> Real + Sync,
     ) -> Vec<Real> {
         let (n, g, stride) = (self.n, self.g, self.stride);
-        self.data
+        // Interior slabs sliced out first, as in `par_rows_mut`.
+        self.data[g[2] * stride[2]..(g[2] + n[2]) * stride[2]]
             .par_chunks(stride[2])
+            .with_min_len(crate::par::min_slabs(n[0] * n[1]))
             .enumerate()
-            .skip(g[2])
-            .take(n[2])
             .map(|(c, chunk)| {
-                let k = c as isize - g[2] as isize;
+                let k = c as isize;
                 let mut acc = init;
                 for j in 0..n[1] {
                     let row = (j + g[1]) * stride[1] + g[0];

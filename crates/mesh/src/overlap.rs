@@ -397,13 +397,12 @@ impl SolidVolume {
         }
         let (g, stride, dims) = (out.ghosts(), out.strides(), out.dims());
         let (starts, entries) = (&self.slab_start, &self.entries);
-        out.data_mut()
+        // Interior slabs sliced out first (rayon's `skip` spawns a task on every call).
+        out.data_mut()[g[2] * stride[2]..(g[2] + dims[2]) * stride[2]]
             .par_chunks_mut(stride[2])
+            .with_min_len(crate::par::min_slabs(dims[0] * dims[1]))
             .enumerate()
-            .skip(g[2])
-            .take(dims[2])
-            .for_each_init(Vec::new, |nodes: &mut Vec<Real>, (chunk_index, chunk)| {
-                let k = chunk_index - g[2];
+            .for_each_init(Vec::new, |nodes: &mut Vec<Real>, (k, chunk)| {
                 for j in 0..dims[1] {
                     let row = (j + g[1]) * stride[1] + g[0];
                     chunk[row..row + dims[0]].fill(0.0);

@@ -2,6 +2,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use sluice_mesh::par::min_slabs;
 use sluice_mesh::{
     Boundaries, CellField, Grid, SolidVolume, StaggeredVector, Vec3, fill_ghosts, laplacian,
     par_interpolate, pressure_bc,
@@ -17,7 +18,9 @@ fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
 
 #[test]
 fn operators_reductions_interpolation_and_overlaps_do_not_depend_on_thread_count() {
-    let grid = Grid::new([0.0; 3], [17, 9, 23], [0.1, 0.12, 0.09]).unwrap();
+    let grid = Grid::new([0.0; 3], [17, 9, 103], [0.1, 0.12, 0.09]).unwrap();
+    // Large enough to split into several tasks of at least `SERIAL_SAMPLES` each.
+    assert!(grid.cells()[2] >= 4 * min_slabs(17 * 9));
     let run = || {
         let mut phi = CellField::from_fn(&grid, |p| (3.0 * p.x).sin() * (2.0 * p.z).cos() + p.y);
         fill_ghosts(&mut phi, &Boundaries::walls(&grid), 0.0, pressure_bc).unwrap();
@@ -57,7 +60,8 @@ fn operators_reductions_interpolation_and_overlaps_do_not_depend_on_thread_count
 /// `par_max` is the serial maximum, on any number of threads.
 #[test]
 fn parallel_maximum_is_the_serial_maximum() {
-    let grid = Grid::new([0.0; 3], [13, 5, 19], [0.1, 0.1, 0.1]).unwrap();
+    let grid = Grid::new([0.0; 3], [13, 5, 160], [0.1, 0.1, 0.1]).unwrap();
+    assert!(grid.cells()[2] >= 4 * min_slabs(13 * 5));
     let f = CellField::from_fn(&grid, |p| (7.0 * p.x).sin() * (3.0 * p.z + p.y).cos());
     let mut serial = f64::NEG_INFINITY;
     f.for_each_interior(|[i, _, k], v| serial = serial.max(v * (1.0 + i as f64 * k as f64)));
@@ -76,7 +80,8 @@ fn parallel_maximum_is_the_serial_maximum() {
 #[test]
 fn rows_and_lines_address_the_samples_of_get() {
     use sluice_mesh::{Axis, Field, XFace};
-    let grid = Grid::new([0.0; 3], [7, 4, 6], [0.1, 0.2, 0.3]).unwrap();
+    let grid = Grid::new([0.0; 3], [7, 4, 300], [0.1, 0.2, 0.3]).unwrap();
+    assert!(grid.cells()[2] >= 4 * min_slabs(8 * 4));
     let f = CellField::from_fn(&grid, |p| p.x + 10.0 * p.y + 100.0 * p.z);
     let mut g = f.clone();
     fill_ghosts(&mut g, &Boundaries::walls(&grid), 0.0, pressure_bc).unwrap();
@@ -121,6 +126,30 @@ fn rows_and_lines_address_the_samples_of_get() {
         let serial = f.par_max(|[i, j, k], v| v * (1.0 + (i as f64 - 3.0) * (j - k) as f64));
         assert_eq!(rows_max.to_bits(), serial.to_bits(), "{threads} threads");
     }
+}
+
+/// A field of fewer than `SERIAL_SAMPLES` interior samples is one task: every row runs on
+/// the calling worker, so a small grid pays no rayon cost per kernel (it ran slower on
+/// two threads than on one).
+#[test]
+fn small_fields_run_on_the_calling_thread() {
+    use sluice_mesh::par::SERIAL_SAMPLES;
+    use std::sync::Mutex;
+    let grid = Grid::new([0.0; 3], [40, 1, 40], [0.1, 0.1, 0.1]).unwrap();
+    assert!(grid.cell_count() < SERIAL_SAMPLES);
+    let mut f = CellField::zeros(&grid);
+    let seen = Mutex::new(Vec::new());
+    let caller = in_pool(2, || {
+        f.par_rows_mut(|_, _, row| {
+            row.fill(1.0);
+            seen.lock().unwrap().push(rayon::current_thread_index());
+        });
+        rayon::current_thread_index()
+    });
+    let seen = seen.into_inner().unwrap();
+    assert_eq!(seen.len(), 40);
+    assert!(seen.iter().all(|&t| t == caller), "{seen:?} on {caller:?}");
+    assert_eq!(f.interior_sum(), 1600.0);
 }
 
 /// `find_interior` returns the first matching interior sample in the order of

@@ -8,6 +8,7 @@
 //! `Δt ≤ ρ / (2μ Σ_a h_a⁻²)` times a safety factor ([`crate::timestep`]).
 
 use rayon::prelude::*;
+use sluice_mesh::par::SERIAL_SAMPLES;
 use sluice_mesh::{Axis, CellField, FaceLocation, FaceVelocity, Field};
 
 use super::View;
@@ -125,13 +126,16 @@ pub fn viscous_rate(mu: &CellField, rho: &FaceVelocity, scratch: &mut FaceVeloci
         (scratch.y.data_mut(), rho.y.data()),
         (scratch.z.data_mut(), rho.z.data()),
     ] {
-        out.par_iter_mut().zip(inp.par_iter()).for_each(|(o, &r)| {
-            *o = if r > 0.0 && r.is_finite() {
-                1.0 / r.sqrt()
-            } else {
-                0.0
-            };
-        });
+        out.par_iter_mut()
+            .zip(inp.par_iter())
+            .with_min_len(SERIAL_SAMPLES)
+            .for_each(|(o, &r)| {
+                *o = if r > 0.0 && r.is_finite() {
+                    1.0 / r.sqrt()
+                } else {
+                    0.0
+                };
+            });
     }
     let isr: &FaceVelocity = scratch;
     rate_axis(mu, isr, &rho.x)

@@ -64,6 +64,7 @@
 //! an empty cell.
 
 use rayon::prelude::*;
+use sluice_mesh::par::SERIAL_SAMPLES;
 use sluice_mesh::{
     Axis, Boundaries, CellField, Grid, MeshError, PatchKind, Side, fill_ghosts, liquid_fraction_bc,
 };
@@ -222,6 +223,7 @@ impl HeightCurvature {
         self.route.clear();
         (0..grid.cell_count())
             .into_par_iter()
+            .with_min_len(SERIAL_SAMPLES)
             .map(|l| {
                 let [i, j, k] = grid.ijk(l);
                 cell_curvature(g, &walls, [i as isize, j as isize, k as isize])
