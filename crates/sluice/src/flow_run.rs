@@ -81,7 +81,6 @@ pub struct FlowSimulation {
     volume0: f64,
     last_output: f64,
     last_dt: f64,
-    notices: Vec<String>,
     /// Simulated time between checkpoints (s), from `output.checkpoint_interval`.
     checkpoint_every: Option<f64>,
     /// Time of the last checkpoint written or restarted from (s).
@@ -164,17 +163,6 @@ impl FlowSimulation {
                 "{origin}: a single-phase fluid run is not available in this release; give both `fluids.liquid` and `fluids.gas`"
             )));
         };
-        let mut notices = Vec::new();
-        if matches!(scene.numerics.interface, InterfaceScheme::Algebraic { .. })
-            && scene.numerics.curvature == Curvature::HeightFunction
-            && scene.fluids.surface_tension > 0.0
-        {
-            // `interface/rising-bubble`: the algebraic γ spreads over about five cells,
-            // where few height columns are bounded.
-            notices.push(
-                "height functions on the algebraic interface: many interface cells fall back to their neighbours or CSF (Hysing's bubble at h = 1/80 is 2 % off); numerics.interface: Geometric is the sharp pairing".to_string(),
-            );
-        }
         let sigma = scene.fluids.surface_tension;
         let surface_tension = match (sigma > 0.0, scene.numerics.curvature) {
             (false, _) => None,
@@ -344,7 +332,6 @@ impl FlowSimulation {
             probes,
             volume0,
             last_output: restored.unwrap_or(f64::NAN),
-            notices,
             checkpoint_every: scene_checkpoint,
             last_checkpoint: restored,
             resumed_dt,
@@ -355,11 +342,6 @@ impl FlowSimulation {
     /// What the run models.
     pub fn plan(&self) -> &Plan {
         &self.plan
-    }
-
-    /// Things the run leaves out of the scene, to print before it starts.
-    pub fn notices(&self) -> &[String] {
-        &self.notices
     }
 
     /// The two-phase model.

@@ -138,9 +138,6 @@ fn run_flow(scene: sluice::io::Scene, path: &str, restart: bool) -> Result<(), s
             sim.model().flow().steps()
         );
     }
-    for n in sim.notices() {
-        say!("  note      {n}");
-    }
     say!("  files     {}", sim.output_dir().display());
     let cells = sim.model().flow().grid().cell_count() as f64;
     let steps0 = sim.model().flow().steps();
