@@ -1,4 +1,4 @@
-//! Checkpoints of a gas–liquid run: the state of [`sluice_vof::FlowState`] (γ, u, p,
+//! Checkpoints of a fluid run: the state of [`sluice_vof::FlowState`] (γ, u, p,
 //! time, steps) with the time-step controller's last step and the initial liquid volume,
 //! in a [`sluice_io::checkpoint::Checkpoint`] at `OUTPUT/checkpoint/flow.ckpt`. A run
 //! restarted from it continues bit for bit.
@@ -20,7 +20,8 @@ const FORMAT: u64 = 1;
 /// What a flow checkpoint holds beyond the model state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct RunMeta {
-    /// The interface scheme's name (`"algebraic"`, `"geometric"`), checked on restart.
+    /// The interface scheme's name (`"algebraic"`, `"geometric"`, or
+    /// [`crate::SINGLE_PHASE`] for one fluid), checked on restart.
     pub scheme: &'static str,
     /// The controller's last step (s), the base of its growth bound.
     pub previous_dt: Option<f64>,

@@ -1,7 +1,9 @@
-//! The time loop of a gas–liquid scene without particles: the two-phase flow of
-//! `sluice-vof` (interface transport, equations (1)–(2) of Li & Li 2017, then momentum
-//! and pressure, with the surface tension of equations (7)–(8) when σ > 0) stepped at the adaptive step of its limits, with cell fields written as
-//! a ParaView series, a diagnostics CSV and probe values at each output interval.
+//! The time loop of a fluid scene without particles: the two-phase flow of `sluice-vof`
+//! (interface transport, equations (1)–(2) of Li & Li 2017, then momentum and pressure,
+//! with the surface tension of equations (7)–(8) when σ > 0), or for a scene with one
+//! fluid its incompressible flow alone ([`FluidSolver`]), stepped at the adaptive step of
+//! its limits, with cell fields written as a ParaView series, a diagnostics CSV and probe
+//! values at each output interval.
 //!
 //! A step that fails — a pressure solve that does not converge, a non-finite value —
 //! stops the run with the time, the step and the solver's message (field and cell, or
@@ -9,6 +11,7 @@
 //! `pressure-residuals.csv` beside the output. Files already written stay intact.
 
 use crate::checkpoint::{RunMeta, flow_checkpoint, flow_checkpoint_path, read_flow_checkpoint};
+use crate::fluid_solver::{FluidSolver, StepSummary};
 use crate::{Plan, RunError};
 use sluice_io::Scene;
 use sluice_io::checkpoint::{Checkpoint, CheckpointError};
@@ -16,14 +19,15 @@ use sluice_io::output::{CsvSeries, FieldData, OutputError, VtkSeries};
 use sluice_io::scene::{Curvature, FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
 use sluice_mesh::{Axis, CellField, Grid, Vec3};
 use sluice_vof::{
-    AlgebraicParams, ContactAngles, CurvatureMethod, DtLimit, FlowError, FlowParams, Fluid,
-    Forcing, GeometricParams, Mixture, NormalMethod, PreconditionerKind, SolveError, SolveParams,
+    AlgebraicParams, ContactAngles, CurvatureMethod, DtLimit, FlowError, FlowModel, FlowParams,
+    Fluid, GeometricParams, Mixture, NormalMethod, PreconditionerKind, SolveError, SolveParams,
     SurfaceTension, TimeStepControl, TwoPhaseModel,
 };
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Columns of the fluid diagnostics CSV, with units. `curvature_fallback` is the
+/// Columns of the fluid diagnostics CSV, with units (`liquid_volume`,
+/// `gamma_overshoot` and `curvature_fallback` are 0 for one fluid). `curvature_fallback` is the
 /// fraction of interface cells whose height-function curvature came from their
 /// neighbours, a surface fit or CSF rather than their own heights (0 without height functions): a
 /// value that climbs towards 1 marks an interface breaking up below the grid scale.
@@ -61,24 +65,24 @@ pub struct FlowProgress {
     pub limit: &'static str,
     /// Largest fluid speed (m/s).
     pub max_speed: f64,
-    /// Relative change of the liquid volume since the start.
-    pub volume_drift: f64,
+    /// Relative change of the liquid volume since the start (`None` for one fluid).
+    pub volume_drift: Option<f64>,
     /// Wall-clock time so far (s).
     pub wall_s: f64,
 }
 
-/// A run of a scene with a gas and a liquid and no particles.
+/// A run of a scene with one fluid or a gas and a liquid, and no particles.
 pub struct FlowSimulation {
     scene: Scene,
     plan: Plan,
     grid: Grid,
-    model: TwoPhaseModel,
+    model: FluidSolver,
     control: TimeStepControl,
     output_dir: PathBuf,
     fields_out: VtkSeries,
     diagnostics: CsvSeries,
     probes: Option<(CsvSeries, Vec<[usize; 3]>)>,
-    volume0: f64,
+    volume0: Option<f64>,
     last_output: f64,
     last_dt: f64,
     /// Simulated time between checkpoints (s), from `output.checkpoint_interval`.
@@ -133,8 +137,8 @@ fn fluid(f: &sluice_io::scene::Fluid) -> Fluid {
 }
 
 impl FlowSimulation {
-    /// Builds the run of `scene` (from the file `origin`, for messages): a scene with a
-    /// gas, a liquid and no particles. Output goes to the scene's output directory; an
+    /// Builds the run of `scene` (from the file `origin`, for messages): a scene with one
+    /// fluid, or a gas and a liquid, and no particles. Output goes to the scene's output directory; an
     /// earlier run's series there is replaced.
     pub fn new(scene: Scene, origin: &str) -> Result<FlowSimulation, RunError> {
         FlowSimulation::build(scene, origin, false)
@@ -158,11 +162,6 @@ impl FlowSimulation {
                 "{origin} couples particles to a fluid; the coupled run is not available in this release (`sluice check` prints the plan)"
             )));
         }
-        let (Some(liquid), Some(gas)) = (&scene.fluids.liquid, &scene.fluids.gas) else {
-            return Err(RunError::Unsupported(format!(
-                "{origin}: a single-phase fluid run is not available in this release; give both `fluids.liquid` and `fluids.gas`"
-            )));
-        };
         let sigma = scene.fluids.surface_tension;
         let surface_tension = match (sigma > 0.0, scene.numerics.curvature) {
             (false, _) => None,
@@ -199,11 +198,6 @@ impl FlowSimulation {
         };
         let grid = scene.grid()?;
         let boundaries = scene.boundaries(&grid)?;
-        let mixture = Mixture {
-            liquid: fluid(liquid),
-            gas: fluid(gas),
-        };
-        let gamma = initial_liquid_fraction(&grid, &scene.liquid_regions);
         let setup = |e: FlowError| RunError::Flow {
             time: 0.0,
             step: 0,
@@ -211,6 +205,29 @@ impl FlowSimulation {
             last_checkpoint: None,
             source: e,
         };
+        let (liquid, gas) = match (&scene.fluids.liquid, &scene.fluids.gas) {
+            (Some(l), Some(g)) => (l, g),
+            // One fluid: its flow alone, no interface transport.
+            (Some(f), None) | (None, Some(f)) => {
+                let flow = FlowModel::new(&grid, boundaries, fluid(f), params).map_err(setup)?;
+                let liquid = scene.fluids.liquid.is_some();
+                let model = FluidSolver::Single {
+                    flow: Box::new(flow),
+                    liquid,
+                };
+                return FlowSimulation::assemble(scene, plan, grid, model, origin, restart);
+            }
+            (None, None) => {
+                return Err(RunError::Unsupported(format!(
+                    "{origin}: fluids: neither a liquid nor a gas; expected at least one"
+                )));
+            }
+        };
+        let mixture = Mixture {
+            liquid: fluid(liquid),
+            gas: fluid(gas),
+        };
+        let gamma = initial_liquid_fraction(&grid, &scene.liquid_regions);
         let model = match &numerics.interface {
             InterfaceScheme::Algebraic { c_gamma } => TwoPhaseModel::algebraic(
                 &grid,
@@ -250,6 +267,26 @@ impl FlowSimulation {
         if let Some(st) = surface_tension {
             model.set_surface_tension(st).map_err(setup)?;
         }
+        FlowSimulation::assemble(
+            scene,
+            plan,
+            grid,
+            FluidSolver::TwoPhase(Box::new(model)),
+            origin,
+            restart,
+        )
+    }
+
+    /// The run of `model`: a restart's state restored, the output opened.
+    fn assemble(
+        scene: Scene,
+        plan: Plan,
+        grid: Grid,
+        mut model: FluidSolver,
+        origin: &str,
+        restart: bool,
+    ) -> Result<FlowSimulation, RunError> {
+        let numerics = &scene.numerics;
         let output_dir = scene.resolve_path(&scene.output.directory);
         let mut volume0 = model.liquid_volume();
         let mut resumed_dt = None;
@@ -261,7 +298,7 @@ impl FlowSimulation {
             };
             let c = Checkpoint::read(&path).map_err(failed)?;
             let (state, meta) =
-                read_flow_checkpoint(&c, &grid, model.scheme().name()).map_err(failed)?;
+                read_flow_checkpoint(&c, &grid, model.scheme_name()).map_err(failed)?;
             // A well-formed file whose state the model refuses (γ outside [0, 1], a
             // non-finite velocity): the checkpoint is at fault, not the scene.
             model.restore(&state).map_err(|e| {
@@ -269,7 +306,7 @@ impl FlowSimulation {
                     "the state it holds is refused: {e}"
                 )))
             })?;
-            volume0 = meta.volume0;
+            volume0 = volume0.map(|_| meta.volume0);
             resumed_dt = Some(meta.previous_dt);
         }
         // Output after this time (s) is dropped: a restarted run writes it again.
@@ -344,8 +381,8 @@ impl FlowSimulation {
         &self.plan
     }
 
-    /// The two-phase model.
-    pub fn model(&self) -> &TwoPhaseModel {
+    /// The fluid solver: one fluid's flow, or the two-phase model.
+    pub fn model(&self) -> &FluidSolver {
         &self.model
     }
 
@@ -385,7 +422,7 @@ impl FlowSimulation {
         loop {
             let target = (k as f64 * interval).min(end);
             while self.model.time() < target * (1.0 - 1e-12) {
-                let limits = self.model.max_dt().all();
+                let limits = self.model.limits();
                 let max_dt = self.control.max_dt;
                 let mut dt = self.control.next(&limits);
                 if first {
@@ -397,10 +434,7 @@ impl FlowSimulation {
                 } else {
                     self.last_free = (dt, binding_limit(&limits, dt, max_dt));
                 }
-                let info = self
-                    .model
-                    .step(dt, &Forcing::default())
-                    .map_err(|e| self.failed(e))?;
+                let info = self.model.step(dt).map_err(|e| self.failed(e))?;
                 self.last_dt = dt;
                 last = Some(info);
             }
@@ -419,7 +453,11 @@ impl FlowSimulation {
                 dt: self.last_free.0,
                 limit: self.last_free.1,
                 max_speed,
-                volume_drift: (self.model.liquid_volume() - self.volume0) / self.volume0,
+                volume_drift: self
+                    .model
+                    .liquid_volume()
+                    .zip(self.volume0)
+                    .map(|(v, v0)| (v - v0) / v0),
                 wall_s: start.elapsed().as_secs_f64(),
             });
             if target >= end {
@@ -434,9 +472,9 @@ impl FlowSimulation {
     fn write_checkpoint(&mut self) -> Result<(), RunError> {
         let path = flow_checkpoint_path(&self.output_dir);
         let meta = RunMeta {
-            scheme: self.model.scheme().name(),
+            scheme: self.model.scheme_name(),
             previous_dt: self.control.previous(),
-            volume0: self.volume0,
+            volume0: self.volume0.unwrap_or(0.0),
         };
         flow_checkpoint(&self.model.state(), meta)
             .write(&path)
@@ -481,19 +519,13 @@ impl FlowSimulation {
 
     /// Writes the cell fields, a diagnostics row and the probes; returns the largest
     /// speed (m/s).
-    fn write_output(
-        &mut self,
-        info: Option<sluice_vof::TwoPhaseStepInfo>,
-    ) -> Result<f64, RunError> {
+    fn write_output(&mut self, info: Option<StepSummary>) -> Result<f64, RunError> {
         let t = self.model.time();
         let g = &self.grid;
         let [nx, ny, nz] = g.cells();
         let flow = self.model.flow();
-        let (gamma, p, u) = (
-            self.model.liquid_fraction(),
-            flow.pressure(),
-            flow.velocity(),
-        );
+        let gamma_field = self.model.liquid_fraction_or_uniform();
+        let (gamma, p, u) = (gamma_field.as_ref(), flow.pressure(), flow.velocity());
         let mut cells = Vec::with_capacity(g.cell_count());
         for k in 0..nz as isize {
             for j in 0..ny as isize {
@@ -544,9 +576,9 @@ impl FlowSimulation {
         self.fields_out.write_fields(t, g, &fields)?;
         let (iterations, residual, overshoot) = info.map_or((0.0, 0.0, 0.0), |i| {
             (
-                i.flow.pressure.iterations as f64,
-                i.flow.pressure.residual,
-                (-i.interface.min).max(i.interface.max - 1.0).max(0.0),
+                i.pressure_iterations as f64,
+                i.pressure_residual,
+                i.gamma_overshoot,
             )
         });
         let fallback = self
@@ -561,7 +593,7 @@ impl FlowSimulation {
             t,
             self.model.flow().steps() as f64,
             self.last_dt,
-            self.model.liquid_volume(),
+            self.model.liquid_volume().unwrap_or(0.0),
             max_speed,
             iterations,
             residual,

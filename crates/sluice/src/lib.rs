@@ -21,6 +21,7 @@
 mod build;
 mod checkpoint;
 mod flow_run;
+mod fluid_solver;
 mod plan;
 mod simulation;
 
@@ -28,6 +29,7 @@ pub use checkpoint::flow_checkpoint_path;
 pub use flow_run::{
     FLOW_DIAGNOSTICS, FlowProgress, FlowSimulation, REGION_SAMPLES, initial_liquid_fraction,
 };
+pub use fluid_solver::{FluidSolver, SINGLE_PHASE, StepSummary};
 pub use plan::{
     BYTES_PER_CELL_COUPLING, BYTES_PER_CELL_FLOW, BYTES_PER_CELL_INTERFACE, BYTES_PER_PARTICLE,
     CouplingModel, DemModel, FluidModel, Plan, PlanError, check,

@@ -14,8 +14,8 @@ macro_rules! say {
 const USAGE: &str = "sluice — gas–liquid–solid flow simulation
 
 usage:
-  sluice run SCENE.ron                   run a scene (DEM-only, or gas–liquid without particles)
-  sluice run SCENE.ron --restart         continue a gas–liquid run from the checkpoint in its
+  sluice run SCENE.ron                   run a scene (DEM-only, or one or two fluids without particles)
+  sluice run SCENE.ron --restart         continue a fluid run from the checkpoint in its
                                          output directory (output.checkpoint_interval)
   sluice check SCENE.ron [SCENE.ron …]   validate scenes and print what each would model
   sluice help                            this text";
@@ -91,7 +91,7 @@ fn run(path: &str, restart: bool) -> Result<(), sluice::RunError> {
     }
     if restart {
         return Err(sluice::RunError::Unsupported(format!(
-            "{path}: --restart continues gas–liquid runs; checkpoints of DEM-only runs are not available in this release"
+            "{path}: --restart continues fluid runs; checkpoints of DEM-only runs are not available in this release"
         )));
     }
     let mut sim = sluice::Simulation::new(scene, path)?;
@@ -124,7 +124,7 @@ fn run(path: &str, restart: bool) -> Result<(), sluice::RunError> {
     Ok(())
 }
 
-/// Runs a gas–liquid scene without particles.
+/// Runs a fluid scene (one fluid, or a gas and a liquid) without particles.
 fn run_flow(scene: sluice::io::Scene, path: &str, restart: bool) -> Result<(), sluice::RunError> {
     let mut sim = if restart {
         sluice::FlowSimulation::restart(scene, path)?
@@ -143,9 +143,13 @@ fn run_flow(scene: sluice::io::Scene, path: &str, restart: bool) -> Result<(), s
     let steps0 = sim.model().flow().steps();
     let start = std::time::Instant::now();
     sim.run(|p| {
+        let volume = p
+            .volume_drift
+            .map(|d| format!("  liquid volume change {d:+.1e}"))
+            .unwrap_or_default();
         say!(
-            "t = {:8.4} / {} s  steps {:7}  dt {:.2e} s ({})  max speed {:.3e} m/s  liquid volume change {:+.1e}  wall {:7.1} s",
-            p.time, p.end_time, p.steps, p.dt, p.limit, p.max_speed, p.volume_drift, p.wall_s
+            "t = {:8.4} / {} s  steps {:7}  dt {:.2e} s ({})  max speed {:.3e} m/s{volume}  wall {:7.1} s",
+            p.time, p.end_time, p.steps, p.dt, p.limit, p.max_speed, p.wall_s
         );
     })?;
     let wall = start.elapsed().as_secs_f64();

@@ -5,7 +5,8 @@
 //! appended row by row.
 //!
 //! [`Simulation`] runs DEM-only scenes (particles under gravity in a box);
-//! [`crate::FlowSimulation`] runs gas–liquid scenes without particles. A scene that
+//! [`crate::FlowSimulation`] runs fluid scenes without particles (one fluid, or a gas
+//! and a liquid). A scene that
 //! couples particles to a fluid is planned by [`crate::Plan`] and refused with
 //! [`RunError::Unsupported`] until the coupled loop lands.
 
@@ -166,7 +167,7 @@ impl Simulation {
         }
         if scene.output.checkpoint_interval.is_some() {
             return Err(RunError::Unsupported(format!(
-                "{origin}: output.checkpoint_interval: checkpoints of DEM-only runs are not available in this release (gas–liquid runs write them); remove the key"
+                "{origin}: output.checkpoint_interval: checkpoints of DEM-only runs are not available in this release (fluid runs write them); remove the key"
             )));
         }
         let dem = crate::build::dem_world(&scene)?;

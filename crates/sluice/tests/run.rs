@@ -1,6 +1,7 @@
-//! `Simulation` and `FlowSimulation`: a DEM-only scene and a gas–liquid scene run to
-//! their end time and leave ParaView and CSV output; a failing step stops the run and
-//! keeps what was written; a scene neither can run yet is refused with the reason.
+//! `Simulation` and `FlowSimulation`: a DEM-only scene, a gas–liquid scene and a
+//! single-fluid channel run to their end time and leave ParaView and CSV output; a
+//! failing step stops the run and keeps what was written; a scene neither can run yet is
+//! refused with the reason.
 
 use sluice::io::output::read_csv;
 use sluice::{FlowSimulation, RunError, Simulation};
@@ -68,10 +69,6 @@ fn fluid_scenes_the_runners_cannot_take_are_refused_with_the_reason() {
         .expect("refused");
     assert!(matches!(err, RunError::Unsupported(_)), "{err}");
     assert!(err.to_string().contains("FlowSimulation"), "{err}");
-    let err = FlowSimulation::new(load(&dir, one_phase), "scene.ron")
-        .err()
-        .expect("refused");
-    assert!(err.to_string().contains("single-phase"), "{err}");
     let ilu = two_phase_tank("numerics: (pressure: (preconditioner: IncompleteCholesky)),");
     let err = FlowSimulation::new(load(&dir, &ilu), "scene.ron")
         .err()
@@ -105,7 +102,7 @@ fn a_tank_at_rest_stays_at_rest_and_writes_fields_diagnostics_and_probes() {
     // Balanced gravity: the still tank stays still (hydrostatic case of issue 4) and
     // the interface transport conserves the liquid to round-off.
     assert!(p.max_speed < 1e-9, "{p:?}");
-    assert!(p.volume_drift.abs() < 1e-12, "{p:?}");
+    assert!(p.volume_drift.expect("two phases").abs() < 1e-12, "{p:?}");
     let pvd = std::fs::read_to_string(dir.join("out/fields.pvd")).unwrap();
     assert_eq!(pvd.matches("<DataSet").count(), 6, "t = 0 and 5 intervals");
     let (header, rows) = read_csv(dir.join("out/diagnostics.csv")).unwrap();
@@ -140,14 +137,14 @@ fn the_geometric_scheme_runs_a_collapsing_column_and_keeps_its_volume() {
         "Box(min: (0.0, 0.0, 0.0), max: (0.025, 0.01, 0.05))",
     );
     let mut sim = FlowSimulation::new(load(&dir, &text), "scene.ron").unwrap();
-    assert_eq!(sim.model().scheme().name(), "geometric");
+    assert_eq!(sim.model().scheme_name(), "geometric");
     let mut last = None;
     sim.run(|p| last = Some(*p)).unwrap();
     let p = last.expect("progress");
     // The column collapses (it moves) and no liquid reaches the outlet by 0.05 s: PLIC
     // transport conserves the liquid to round-off.
     assert!(p.max_speed > 0.1, "{p:?}");
-    assert!(p.volume_drift.abs() < 1e-12, "{p:?}");
+    assert!(p.volume_drift.expect("two phases").abs() < 1e-12, "{p:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -171,10 +168,16 @@ fn a_drop_carries_its_laplace_pressure_when_the_scene_has_surface_tension() {
             end_time: 0.002)"#
         );
         let mut sim = FlowSimulation::new(load(&dir, &text), "scene.ron").unwrap();
-        assert!(sim.model().surface_tension().is_active());
+        assert!(
+            sim.model()
+                .two_phase()
+                .unwrap()
+                .surface_tension()
+                .is_active()
+        );
         let mut last = None;
         sim.run(|p| last = Some(*p)).unwrap();
-        assert!(last.unwrap().volume_drift.abs() < 1e-12);
+        assert!(last.unwrap().volume_drift.expect("two phases").abs() < 1e-12);
         let (_, rows) = read_csv(dir.join("out/probes.csv")).unwrap();
         let r = rows.last().unwrap();
         let jump = r[1] - r[3];
@@ -263,5 +266,67 @@ fn a_too_large_fixed_dem_step_is_refused_with_both_numbers() {
         err.contains("Rayleigh time 1.38") && err.contains("Hertz contact time 8.0"),
         "{err}"
     );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// One fluid runs without interface transport: a plane channel 4H long fed by a uniform
+/// inlet U at Re = UH/ν = 10 develops the Poiseuille profile u = 6U (z/H)(1 − z/H)
+/// (centre 1.5 U) within ≈ 0.6H + 0.05 Re H of the inlet. Measured three quarters of the
+/// way along, after 5 s (5 diffusion times H²/(π²ν) ≈ 1 s), the profile matches to 0.5 %
+/// of 1.5U: the error of the mirror no-slip ghost is O((h/H)²), 1/256 at 16 cells across.
+/// A restart from the checkpoint at 2.5 s ends bit for bit where the whole run does.
+#[test]
+fn a_single_fluid_channel_develops_the_poiseuille_profile() {
+    let dir = scene_dir("channel");
+    let (h_ch, u_in, nu) = (0.01, 0.01, 1e-5);
+    let text = |end: f64| {
+        format!(
+            r#"(domain: (size: (0.04, 0.001, {h_ch}), cells: (64, 1, 16)),
+               fluids: (liquid: (density: 1000.0, viscosity: {mu})),
+               boundaries: (default: NoSlipWall,
+                            x_min: VelocityInlet(speed: Constant({u_in}), liquid_fraction: 1.0),
+                            x_max: PressureOutlet(pressure: 0.0, backflow_liquid_fraction: 1.0)),
+               numerics: (gravity: (0.0, 0.0, 0.0)),
+               output: (directory: "out", interval: 0.5, checkpoint_interval: 2.5),
+               end_time: {end})"#,
+            mu = 1000.0 * nu
+        )
+    };
+    let mut sim = FlowSimulation::new(load(&dir, &text(5.0)), "scene.ron").unwrap();
+    assert!(sim.model().two_phase().is_none(), "no interface transport");
+    assert_eq!(sim.model().scheme_name(), sluice::SINGLE_PHASE);
+    let mut drifts = Vec::new();
+    sim.run(|p| drifts.push(p.volume_drift)).unwrap();
+    assert!(
+        drifts.iter().all(Option::is_none),
+        "no liquid volume to track"
+    );
+    let u = sim.model().flow().velocity().x.clone();
+    let i = 48; // x = 0.75 L = 3H
+    let mut worst: f64 = 0.0;
+    for k in 0..16 {
+        let z = (k as f64 + 0.5) / 16.0;
+        let exact = 6.0 * u_in * z * (1.0 - z);
+        worst = worst.max((u.get(i, 0, k) - exact).abs() / (1.5 * u_in));
+    }
+    assert!(worst < 5e-3, "largest deviation {worst} of 1.5U");
+    let (_, rows) = read_csv(dir.join("out/diagnostics.csv")).unwrap();
+    assert_eq!(rows.len(), 11);
+    assert!(
+        rows.iter().all(|r| r[3] == 0.0),
+        "liquid_volume column is 0"
+    );
+    // Restart from the checkpoint at 2.5 s: the same end state, bit for bit.
+    let whole = sim.model().state();
+    let mut first = FlowSimulation::new(load(&dir, &text(2.5)), "scene.ron").unwrap();
+    first.run(|_| {}).unwrap();
+    let mut second = FlowSimulation::restart(load(&dir, &text(5.0)), "scene.ron").unwrap();
+    let t = second.last_checkpoint().expect("restarted");
+    assert!((t - 2.5).abs() < 1e-9, "restarted at {t}");
+    second.run(|_| {}).unwrap();
+    let resumed = second.model().state();
+    assert_eq!(resumed.steps, whole.steps);
+    assert_eq!(resumed.velocity.x.data(), whole.velocity.x.data());
+    assert_eq!(resumed.pressure.data(), whole.pressure.data());
     std::fs::remove_dir_all(&dir).unwrap();
 }
