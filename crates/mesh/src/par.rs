@@ -11,8 +11,8 @@ use crate::{Grid, Real};
 /// Samples below which a parallel loop runs as one task on the calling thread: rayon's
 /// cost per task (waking and joining a worker, several µs on a shared VM) exceeds the
 /// work of a smaller loop (a few ns a sample). A 2-D grid of 2,000 cells thus runs its
-/// kernels serially and no slower on two threads than on one; the 2-D dam break at
-/// a/20 (8,000 cells) splits into about 4 tasks. Each sample is computed the same way
+/// kernels serially and no slower on two threads than on one; the 2-D dam break's
+/// kernels split into at most 2 tasks at a/20 (8,000 cells) and 8 at a/40. Each sample is computed the same way
 /// either way: results do not change. (The pressure levels keep their own, larger
 /// bound: their kernels are lighter.)
 pub const SERIAL_SAMPLES: usize = 2048;

@@ -902,12 +902,12 @@ fn dam_break(mode: Mode) -> Result<Outcome, String> {
         ));
         let m =
             Metric::new(format!("{tag}-mean-dZ-shifted"), dz_shift, "1", src_front).reference(0.0);
-        // Window 0.05 at the finest grid, the project's goal (interFoam reaches about
-        // that on similar grids). Measured a/10, a/20, a/40: 0.033, 0.041, 0.044. Without
-        // surface tension the front ran ahead of the experiment and the finer the grid
-        // the further: 0.046, 0.075, 0.085 (interFoam without it: 0.061 and 0.070 at
-        // a/10 and a/20 at sluice's Courant number 0.3, 0.053 and 0.051 at its
-        // tutorial's 1). The table's Z values are read on a 1/9 grid (±0.056 a point).
+        // Window 0.05 at the finest grid, the project's goal. Measured a/10, a/20, a/40:
+        // 0.033, 0.041, 0.044; interFoam on the same case with the same σ (`cargo xtask
+        // bench fluid/interfoam`) 0.046, 0.043, 0.043 at its tutorial's Courant number 1.
+        // Without surface tension the front ran ahead of the experiment, the further the
+        // finer the grid: 0.046, 0.075, 0.085. The table's Z values are read on a 1/9
+        // grid (±0.056 a point).
         metrics.push(if idx == finest { m.upper(0.05) } else { m });
         let speed = front_speed(&r.front);
         let speed_ref = front_speed(&front_ref);
