@@ -29,12 +29,15 @@ pub(crate) struct RunMeta {
     pub volume0: f64,
 }
 
+/// The models a checkpoint records by their index: the two interface schemes and one
+/// fluid without an interface.
+const SCHEMES: [&str; 3] = ["algebraic", "geometric", crate::SINGLE_PHASE];
+
 fn scheme_code(name: &str) -> u64 {
-    match name {
-        "algebraic" => 0,
-        "geometric" => 1,
-        _ => 99,
-    }
+    SCHEMES
+        .iter()
+        .position(|&s| s == name)
+        .map_or(99, |p| p as u64)
 }
 
 /// The checkpoint of `state` and `meta`.
@@ -84,12 +87,9 @@ pub(crate) fn read_flow_checkpoint(
     }
     let code = c.integer("interface")?;
     if code != scheme_code(scheme) {
-        let written = ["algebraic", "geometric"]
-            .get(code as usize)
-            .copied()
-            .unwrap_or("an unknown");
+        let written = SCHEMES.get(code as usize).copied().unwrap_or("an unknown");
         return bad(format!(
-            "written by the {written} interface scheme; the scene asks for the {scheme} one (numerics.interface)"
+            "written by the {written} model; the scene asks for the {scheme} model (fluids, numerics.interface)"
         ));
     }
     let mut liquid_fraction = CellField::zeros(grid);

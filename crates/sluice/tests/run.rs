@@ -328,5 +328,18 @@ fn a_single_fluid_channel_develops_the_poiseuille_profile() {
     assert_eq!(resumed.steps, whole.steps);
     assert_eq!(resumed.velocity.x.data(), whole.velocity.x.data());
     assert_eq!(resumed.pressure.data(), whole.pressure.data());
+    // The same checkpoint under a scene with a gas as well: refused, naming both models.
+    let two = text(5.0).replace(
+        "fluids: (liquid:",
+        "fluids: (gas: (density: 1.2, viscosity: 1.8e-5), liquid:",
+    );
+    let msg = FlowSimulation::restart(load(&dir, &two), "scene.ron")
+        .err()
+        .expect("another model")
+        .to_string();
+    assert!(
+        msg.contains("written by the single-phase model; the scene asks for the algebraic model"),
+        "{msg}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
