@@ -162,19 +162,6 @@ impl FlowSimulation {
                 "{origin} couples particles to a fluid; the coupled run is not available in this release (`sluice check` prints the plan)"
             )));
         }
-        let sigma = scene.fluids.surface_tension;
-        let surface_tension = match (sigma > 0.0, scene.numerics.curvature) {
-            (false, _) => None,
-            (true, Curvature::Csf) => Some(SurfaceTension::csf(sigma)),
-            (true, Curvature::HeightFunction) => Some(SurfaceTension {
-                coefficient: sigma,
-                curvature: CurvatureMethod::HeightFunction,
-                contact_angles: ContactAngles {
-                    sides: scene.boundaries.contact_angle.radians(),
-                    patches: scene.boundaries.patch_contact_angles(),
-                },
-            }),
-        };
         let numerics = &scene.numerics;
         let preconditioner = match numerics.pressure.preconditioner {
             Preconditioner::Jacobi => PreconditionerKind::Jacobi,
@@ -226,6 +213,20 @@ impl FlowSimulation {
         let mixture = Mixture {
             liquid: fluid(liquid),
             gas: fluid(gas),
+        };
+        // Surface tension acts on an interface: built for two fluids only.
+        let sigma = scene.fluids.surface_tension;
+        let surface_tension = match (sigma > 0.0, scene.numerics.curvature) {
+            (false, _) => None,
+            (true, Curvature::Csf) => Some(SurfaceTension::csf(sigma)),
+            (true, Curvature::HeightFunction) => Some(SurfaceTension {
+                coefficient: sigma,
+                curvature: CurvatureMethod::HeightFunction,
+                contact_angles: ContactAngles {
+                    sides: scene.boundaries.contact_angle.radians(),
+                    patches: scene.boundaries.patch_contact_angles(),
+                },
+            }),
         };
         let gamma = initial_liquid_fraction(&grid, &scene.liquid_regions);
         let model = match &numerics.interface {

@@ -90,11 +90,6 @@ impl FluidSolver {
         })
     }
 
-    /// The liquid fraction γ, `None` for one fluid.
-    pub fn liquid_fraction(&self) -> Option<&CellField> {
-        self.two_phase().map(TwoPhaseModel::liquid_fraction)
-    }
-
     /// γ of every cell: the two-phase model's, or for one fluid 1 (liquid) or 0 (gas)
     /// everywhere, for output and checkpoints.
     pub fn liquid_fraction_or_uniform(&self) -> Cow<'_, CellField> {
