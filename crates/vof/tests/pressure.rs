@@ -306,6 +306,43 @@ fn operator_and_multigrid_are_bitwise_independent_of_thread_count() {
     }
 }
 
+/// The solve does not depend on the units of the right-hand side: b scaled by a power of
+/// two, down to 2^-900 (where its squares underflow and CG's residual norm and dot
+/// products would meet subnormals or zeros), gives the solution scaled by the same
+/// power, bit for bit, in the same number of iterations.
+#[test]
+fn the_solve_is_exact_under_binary_units_of_the_right_hand_side() {
+    let g = grid([48, 1, 40]);
+    let b = boundaries(&g, true, false);
+    let beta = jump_beta(&g);
+    let mut op = PoissonOperator::new(&g, &b).unwrap();
+    op.refresh(&beta, &b, 0.0).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let rhs: Vec<f64> = (0..op.len()).map(|_| rng.random_range(-1.0..1.0)).collect();
+    let warm: Vec<f64> = (0..op.len()).map(|_| rng.random_range(-0.1..0.1)).collect();
+    let solve = |scale: f64| {
+        let mut solver = PcgSolver::new(op.clone(), SolveParams::default());
+        let y: Vec<f64> = rhs.iter().map(|v| v * scale).collect();
+        let mut x: Vec<f64> = warm.iter().map(|v| v * scale).collect();
+        let info = solver
+            .solve_system(&y, &mut x)
+            .unwrap_or_else(|e| panic!("scale {scale:e}: {e}"));
+        (x, info)
+    };
+    let (x1, i1) = solve(1.0);
+    for e in [-900, -300, -40, 40, 300, 900] {
+        let s = 2f64.powi(e);
+        let (xs, is) = solve(s);
+        assert_eq!(is.iterations, i1.iterations, "2^{e}: {is:?} vs {i1:?}");
+        assert!(
+            xs.iter()
+                .zip(&x1)
+                .all(|(a, b)| a.to_bits() == (b * s).to_bits()),
+            "2^{e}: the solution is not the unit solution scaled"
+        );
+    }
+}
+
 #[test]
 fn multigrid_coarsens_only_active_axes() {
     let g = grid([64, 1, 32]);

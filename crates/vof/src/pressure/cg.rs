@@ -123,6 +123,29 @@ impl LinOp<f64> for Recording<'_> {
 
 impl Precond<f64> for Recording<'_> {}
 
+/// The binary exponent that [`binary_scale`] brings the largest component to.
+const SCALED_EXPONENT: i32 = 300;
+
+/// A power of two `s` that brings the largest `|b_i|` or `|x_i|` to `[2^300, 2^301)` (1
+/// when both vectors are zero).
+///
+/// faer's `norm_l2` (0.24) sums `(x·2^-511)²` beside `x²` to guard against overflow, and
+/// for every component `|x| < 1` that product is subnormal: on x86 each such operation
+/// takes a microcode assist. The residual norm CG checks each iteration then cost as
+/// much as the multigrid smoothing (13 % of a 2-D dam-break run). Scaling `b` and the
+/// warm start `x` by `s` scales every CG iterate by `s` exactly (a power of two, far
+/// from overflow: the squares of 2^300 √n stay below `f64::MAX`), so the solution is the
+/// same to the bit, and components down to 2^-300 of the largest stay out of the
+/// subnormal range whatever the units of `b`.
+fn binary_scale(b: &[f64], x: &[f64]) -> f64 {
+    let largest = b.iter().chain(x).fold(0.0f64, |m, v| m.max(v.abs()));
+    if !(largest.is_finite() && largest > 0.0) {
+        return 1.0;
+    }
+    let exponent = largest.log2().floor() as i32;
+    2f64.powi((SCALED_EXPONENT - exponent).clamp(-1000, 1000))
+}
+
 /// Conjugate gradients on the pressure operator with a Jacobi or multigrid preconditioner.
 pub struct PcgSolver {
     op: PoissonOperator,
@@ -182,6 +205,13 @@ impl PcgSolver {
 
     fn run(&mut self) -> Result<SolveInfo, SolveError> {
         let start = std::time::Instant::now();
+        let scale = binary_scale(column(self.b.as_ref()), column(self.x.as_ref()));
+        column_mut(self.b.as_mut())
+            .iter_mut()
+            .for_each(|v| *v *= scale);
+        column_mut(self.x.as_mut())
+            .iter_mut()
+            .for_each(|v| *v *= scale);
         let b_norm = self.b.norm_l2();
         let mut h = self.history.lock().unwrap_or_else(|e| e.into_inner());
         h.clear();
@@ -209,6 +239,10 @@ impl PcgSolver {
             Par::Seq,
             MemStack::new(&mut self.scratch),
         );
+        let unscale = 1.0 / scale;
+        column_mut(self.x.as_mut())
+            .iter_mut()
+            .for_each(|v| *v *= unscale);
         let scale = if b_norm > 0.0 { 1.0 / b_norm } else { 0.0 };
         let history = self.history.lock().unwrap_or_else(|e| e.into_inner());
         let initial_residual = history.first().map_or(0.0, |r| r * scale);
