@@ -7,7 +7,9 @@
 //! recorded by the preconditioner wrapper, which sees every residual CG forms: the
 //! preconditioner is applied to `r₀` and then to each `r_k` that has not converged.
 //! In a closed domain the wrapper also removes the mean of `M⁻¹ r` (the operator's null
-//! space), which keeps CG from false breakdowns near round-off.
+//! space), which keeps CG from false breakdowns near round-off. Each solve first scales
+//! `b` and the warm start by a power of two ([`binary_scale`]): exact, and it keeps faer's
+//! residual norm out of subnormal arithmetic.
 
 use std::sync::Mutex;
 
