@@ -42,6 +42,13 @@ fn jump_beta(g: &Grid) -> StaggeredVector {
     beta
 }
 
+/// The operator on `g` with boundaries `b` and the 1000:1 jump of [`jump_beta`].
+fn jump_operator(g: &Grid, b: &Boundaries) -> PoissonOperator {
+    let mut op = PoissonOperator::new(g, b).unwrap();
+    op.refresh(&jump_beta(g), b, 0.0).unwrap();
+    op
+}
+
 fn exact(g: &Grid) -> CellField {
     CellField::from_fn(g, |x| {
         (2.0 * x.x + 0.3).sin() * (1.3 * x.y).cos() * (1.7 * x.z).cos() + 1.0
@@ -143,9 +150,7 @@ fn assembled_matrix_is_symmetric_with_zero_row_sums_away_from_dirichlet_faces() 
     for n in [[12, 1, 10], [6, 5, 7]] {
         let g = grid(n);
         let b = boundaries(&g, true, true);
-        let beta = jump_beta(&g);
-        let mut op = PoissonOperator::new(&g, &b).unwrap();
-        op.refresh(&beta, &b, 0.0).unwrap();
+        let mut op = jump_operator(&g, &b);
         let m = PoissonMatrix::new(&op).unwrap();
         let a = m.matrix().to_dense();
         let len = op.len();
@@ -188,9 +193,7 @@ fn warm_start_reduces_iterations() {
     for kind in [PreconditionerKind::Jacobi, PreconditionerKind::Multigrid] {
         let g = grid([64, 1, 64]);
         let b = boundaries(&g, true, false);
-        let beta = jump_beta(&g);
-        let mut op = PoissonOperator::new(&g, &b).unwrap();
-        op.refresh(&beta, &b, 0.0).unwrap();
+        let op = jump_operator(&g, &b);
         let params = SolveParams {
             rel_tolerance: 1e-9,
             preconditioner: kind,
@@ -264,9 +267,7 @@ fn operator_and_multigrid_are_bitwise_independent_of_thread_count() {
     for n in [[64, 1, 48], [16, 12, 20]] {
         let g = grid(n);
         let b = boundaries(&g, true, false);
-        let beta = jump_beta(&g);
-        let mut op = PoissonOperator::new(&g, &b).unwrap();
-        op.refresh(&beta, &b, 0.0).unwrap();
+        let op = jump_operator(&g, &b);
         let mut rng = ChaCha8Rng::seed_from_u64(42);
         let x: Vec<f64> = (0..op.len()).map(|_| rng.random_range(-1.0..1.0)).collect();
         let run = |threads: usize| {
@@ -314,14 +315,18 @@ fn operator_and_multigrid_are_bitwise_independent_of_thread_count() {
 fn the_solve_is_exact_under_binary_units_of_the_right_hand_side() {
     let g = grid([48, 1, 40]);
     let b = boundaries(&g, true, false);
-    let beta = jump_beta(&g);
-    let mut op = PoissonOperator::new(&g, &b).unwrap();
-    op.refresh(&beta, &b, 0.0).unwrap();
+    let op = jump_operator(&g, &b);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let rhs: Vec<f64> = (0..op.len()).map(|_| rng.random_range(-1.0..1.0)).collect();
     let warm: Vec<f64> = (0..op.len()).map(|_| rng.random_range(-0.1..0.1)).collect();
-    let solve = |scale: f64| {
-        let mut solver = PcgSolver::new(op.clone(), SolveParams::default());
+    // `abs` > 0: an absolute tolerance of 1e-4 (in the units of b, scaled with it)
+    // governs instead of the relative 1e-8.
+    let solve = |scale: f64, abs: f64| {
+        let params = SolveParams {
+            abs_tolerance: abs * scale,
+            ..SolveParams::default()
+        };
+        let mut solver = PcgSolver::new(op.clone(), params);
         let y: Vec<f64> = rhs.iter().map(|v| v * scale).collect();
         let mut x: Vec<f64> = warm.iter().map(|v| v * scale).collect();
         let info = solver
@@ -329,17 +334,21 @@ fn the_solve_is_exact_under_binary_units_of_the_right_hand_side() {
             .unwrap_or_else(|e| panic!("scale {scale:e}: {e}"));
         (x, info)
     };
-    let (x1, i1) = solve(1.0);
-    for e in [-900, -300, -40, 40, 300, 900] {
-        let s = 2f64.powi(e);
-        let (xs, is) = solve(s);
-        assert_eq!(is.iterations, i1.iterations, "2^{e}: {is:?} vs {i1:?}");
-        assert!(
-            xs.iter()
-                .zip(&x1)
-                .all(|(a, b)| a.to_bits() == (b * s).to_bits()),
-            "2^{e}: the solution is not the unit solution scaled"
-        );
+    let relative = solve(1.0, 0.0).1.iterations;
+    for abs in [0.0, 1e-4] {
+        let (x1, i1) = solve(1.0, abs);
+        assert!(abs == 0.0 || i1.iterations < relative, "{i1:?}");
+        for e in [-900, -300, -40, 40, 300, 900] {
+            let s = 2f64.powi(e);
+            let (xs, is) = solve(s, abs);
+            assert_eq!(is.iterations, i1.iterations, "2^{e}: {is:?} vs {i1:?}");
+            assert!(
+                xs.iter()
+                    .zip(&x1)
+                    .all(|(a, b)| a.to_bits() == (b * s).to_bits()),
+                "2^{e}, abs {abs}: the solution is not the unit solution scaled"
+            );
+        }
     }
 }
 
@@ -371,9 +380,7 @@ fn multigrid_coarsens_odd_counts_and_stays_symmetric() {
         let g = grid(n);
         for outlet in [true, false] {
             let b = boundaries(&g, outlet, false);
-            let beta = jump_beta(&g);
-            let mut op = PoissonOperator::new(&g, &b).unwrap();
-            op.refresh(&beta, &b, 0.0).unwrap();
+            let op = jump_operator(&g, &b);
             let mg = sluice_vof::Multigrid::new(&op, 2);
             assert!(mg.level_count() >= 2, "{n:?}: {:?}", mg.level_cells());
             // ⟨B r₁, r₂⟩ = ⟨r₁, B r₂⟩: CG needs a symmetric preconditioner; round-off

@@ -221,7 +221,7 @@ impl PcgSolver {
         let params = CgParams {
             initial_guess: InitialGuessStatus::MaybeNonZero,
             rel_tolerance: self.params.rel_tolerance,
-            abs_tolerance: self.params.abs_tolerance,
+            abs_tolerance: self.params.abs_tolerance * scale,
             max_iters: self.params.max_iters,
             ..Default::default()
         };
