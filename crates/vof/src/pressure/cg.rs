@@ -207,13 +207,13 @@ impl PcgSolver {
 
     fn run(&mut self) -> Result<SolveInfo, SolveError> {
         let start = std::time::Instant::now();
-        let scale = binary_scale(column(self.b.as_ref()), column(self.x.as_ref()));
+        let binary = binary_scale(column(self.b.as_ref()), column(self.x.as_ref()));
         column_mut(self.b.as_mut())
             .iter_mut()
-            .for_each(|v| *v *= scale);
+            .for_each(|v| *v *= binary);
         column_mut(self.x.as_mut())
             .iter_mut()
-            .for_each(|v| *v *= scale);
+            .for_each(|v| *v *= binary);
         let b_norm = self.b.norm_l2();
         let mut h = self.history.lock().unwrap_or_else(|e| e.into_inner());
         h.clear();
@@ -221,7 +221,7 @@ impl PcgSolver {
         let params = CgParams {
             initial_guess: InitialGuessStatus::MaybeNonZero,
             rel_tolerance: self.params.rel_tolerance,
-            abs_tolerance: self.params.abs_tolerance * scale,
+            abs_tolerance: self.params.abs_tolerance * binary,
             max_iters: self.params.max_iters,
             ..Default::default()
         };
@@ -241,7 +241,7 @@ impl PcgSolver {
             Par::Seq,
             MemStack::new(&mut self.scratch),
         );
-        let unscale = 1.0 / scale;
+        let unscale = 1.0 / binary;
         column_mut(self.x.as_mut())
             .iter_mut()
             .for_each(|v| *v *= unscale);
