@@ -12,16 +12,22 @@ use crate::{Grid, Real};
 /// cost per task (waking and joining a worker, several µs on a shared VM) exceeds the
 /// work of a smaller loop (a few ns a sample). A 2-D grid of 2,000 cells thus runs its
 /// kernels serially and no slower on two threads than on one; the 2-D dam break's
-/// kernels split into at most 2 tasks at a/20 (8,000 cells) and 8 at a/40. Each sample is computed the same way
-/// either way: results do not change. (The pressure levels keep their own, larger
-/// bound: their kernels are lighter.)
+/// kernels split into at most 2 tasks at a/20 (8,000 cells) and 8 at a/40. Each sample
+/// is computed the same way either way: results do not change. (The pressure levels
+/// keep their own, larger bound: their kernels are lighter.)
 pub const SERIAL_SAMPLES: usize = 2048;
 
 /// The fewest z-slabs of `slab` samples each that one rayon task takes, so that every
-/// task holds at least [`SERIAL_SAMPLES`] samples (at least 1).
+/// task holds at least `samples` samples (at least 1 slab).
+#[inline]
+pub fn slabs_per_task(slab: usize, samples: usize) -> usize {
+    samples.div_ceil(slab.max(1)).max(1)
+}
+
+/// [`slabs_per_task`] with [`SERIAL_SAMPLES`].
 #[inline]
 pub fn min_slabs(slab: usize) -> usize {
-    SERIAL_SAMPLES.div_ceil(slab.max(1))
+    slabs_per_task(slab, SERIAL_SAMPLES)
 }
 
 /// Calls `f([i, j, k])` for every cell, in parallel over z-slabs (x fastest within a

@@ -74,9 +74,10 @@ fn parallel_maximum_is_the_serial_maximum() {
 }
 
 /// The row access kernels are built on: `par_rows_mut` hands out every interior row
-/// once (a row handed out twice would hold twice its value), in x order, on any number of threads (here on an x-face field, whose rows have
-/// n + 1 samples); `line` and `line_shifted` read the same samples as `get`, ghosts
-/// included; `par_max_rows` is the serial maximum.
+/// once (a row handed out twice would hold twice its value), in x order, on any number
+/// of threads (here on an x-face field, whose rows have n + 1 samples); `line` and
+/// `line_shifted` read the same samples as `get`, ghosts included; `par_max_rows` is the
+/// serial maximum.
 #[test]
 fn rows_and_lines_address_the_samples_of_get() {
     use sluice_mesh::{Axis, Field, XFace};

@@ -26,11 +26,11 @@ use sluice_vof::{
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Columns of the fluid diagnostics CSV, with units (`liquid_volume`,
-/// `gamma_overshoot` and `curvature_fallback` are 0 for one fluid). `curvature_fallback` is the
-/// fraction of interface cells whose height-function curvature came from their
-/// neighbours, a surface fit or CSF rather than their own heights (0 without height functions): a
-/// value that climbs towards 1 marks an interface breaking up below the grid scale.
+/// Columns of the fluid diagnostics CSV, with units (`liquid_volume`, `gamma_overshoot`
+/// and `curvature_fallback` are 0 for one fluid). `curvature_fallback` is the fraction of
+/// interface cells whose height-function curvature came from their neighbours, a surface
+/// fit or CSF rather than their own heights (0 without height functions): a value that
+/// climbs towards 1 marks an interface breaking up below the grid scale.
 pub const FLOW_DIAGNOSTICS: [(&str, &str); 9] = [
     ("t", "s"),
     ("steps", "1"),
@@ -138,8 +138,8 @@ fn fluid(f: &sluice_io::scene::Fluid) -> Fluid {
 
 impl FlowSimulation {
     /// Builds the run of `scene` (from the file `origin`, for messages): a scene with one
-    /// fluid, or a gas and a liquid, and no particles. Output goes to the scene's output directory; an
-    /// earlier run's series there is replaced.
+    /// fluid, or a gas and a liquid, and no particles. Output goes to the scene's output
+    /// directory; an earlier run's series there is replaced.
     pub fn new(scene: Scene, origin: &str) -> Result<FlowSimulation, RunError> {
         FlowSimulation::build(scene, origin, false)
     }

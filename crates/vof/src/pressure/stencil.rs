@@ -29,7 +29,7 @@ pub(crate) const SERIAL_CELLS: usize = 16384;
 /// The minimum number of slabs per rayon task for slabs of `slab` cells.
 #[inline]
 pub(crate) fn min_slabs(slab: usize) -> usize {
-    SERIAL_CELLS.div_ceil(slab.max(1))
+    sluice_mesh::par::slabs_per_task(slab, SERIAL_CELLS)
 }
 
 /// Face conductances of one grid level: per axis a flat array over the faces normal to

@@ -45,7 +45,8 @@ pub enum CurvatureMethod {
     /// CSF, equation (8): `κ = −∇·(∇γ̃/|∇γ̃|)` from `γ` smoothed by
     /// `smoothing_passes` passes of the 1-2-1 filter ([`CsfCurvature`]).
     Csf {
-        /// Passes of the 1-2-1 filter (4 is the default: see `tests/surface_tension.rs` for the cell errors at 0–8 passes; 0 differentiates the raw γ).
+        /// Passes of the 1-2-1 filter (4 is the default: see `tests/surface_tension.rs`
+        /// for the cell errors at 0–8 passes; 0 differentiates the raw γ).
         smoothing_passes: usize,
     },
     /// A curvature given everywhere (m⁻¹), e.g. `1/R` for a circle: the verification
