@@ -17,6 +17,10 @@ pub enum DemError {
     /// A combination of sub-models that is not implemented.
     #[error("unsupported combination: {0}")]
     Unsupported(String),
+    /// A saved state ([`crate::world::WorldState`]) that does not fit the world it is
+    /// restored into (another particle set, other walls) or is not a world's state.
+    #[error("saved DEM state: {0}")]
+    StateMismatch(String),
     /// A parameter outside its valid range.
     #[error("invalid {name} = {value}: {reason}")]
     InvalidParameter {

@@ -9,7 +9,9 @@
 //! coupling sets [`World::external_forces_mut`] and the drag and added mass of
 //! [`World::fluid_terms_mut`] (taken implicitly in each half kick, [`integrate`]), calls
 //! [`World::step`] and reads the drag impulse back with [`World::take_fluid_impulse`]
-//! (see [`world`], *Coupling to a fluid*).
+//! (see [`world`], *Coupling to a fluid*). Contacts in a liquid may take the wet
+//! restitution of their impact Stokes number ([`contact::wet`], off by default), from
+//! the fluid a coupling sets with [`World::wet_fluid_mut`].
 //!
 //! ```
 //! use sluice_dem::*;
@@ -51,12 +53,12 @@ pub type Vec3 = nalgebra::Vector3<f64>;
 
 pub use contact::{
     ContactInput, ContactLaw, ContactOutput, DampingModel, NormalModel, RollingModel,
-    TangentialModel,
+    TangentialModel, WetCollisions,
 };
 pub use error::DemError;
 pub use material::{Material, MaterialTable, PairProperties};
 pub use neighbour::NeighbourList;
-pub use particles::{FluidTermsMut, ParticleSpec, Particles};
+pub use particles::{FluidTermsMut, ParticleSpec, Particles, WetFluidMut};
 pub use timestep::{StepLimits, SubCycling, TimeStepPolicy};
 pub use walls::{Wall, WallShape};
 pub use world::{OverlapPolicy, World, WorldParams};

@@ -24,6 +24,7 @@
 //! bound on their rounding.
 
 use crate::Vec3;
+use crate::contact::wet::NOT_STARTED;
 use crate::remap::OldRows;
 use rayon::prelude::*;
 
@@ -134,6 +135,10 @@ pub(crate) struct ContactList {
     pub(crate) offsets: Vec<u32>,
     pub(crate) partner: Vec<u32>,
     pub(crate) spring: Vec<Vec3>,
+    /// The damping coefficient each entry's contact took when it started, for wet
+    /// collisions ([`crate::contact::wet`]; `NOT_STARTED` while the pair does not
+    /// touch); empty unless the world has the wet model.
+    pub(crate) wet: Vec<f64>,
 }
 
 /// The Verlet neighbour list, its contact list and the contact history.
@@ -154,6 +159,8 @@ pub struct NeighbourList {
     drift: f64,
     builds: u64,
     contact_builds: u64,
+    /// Whether the contact list carries the wet damping slots.
+    wet: bool,
 }
 
 /// Particles per parallel chunk when building.
@@ -328,14 +335,19 @@ impl NeighbourList {
         let old = std::mem::take(&mut self.contacts);
         let old_rows = OldRows::new(old_ids, ids);
         let (offsets, partner, sc) = (&self.offsets, &self.partner, self.contact_skin);
+        let wet = self.wet;
+        // The wet slots are carried only when the old list had them too.
+        let old_wet = wet && old.wet.len() == old.spring.len();
         let old = &old;
-        let chunks: Vec<(Vec<u32>, Vec<u32>, Vec<Vec3>)> = (0..n.div_ceil(CHUNK))
+        type Rows = (Vec<u32>, Vec<u32>, Vec<Vec3>, Vec<f64>);
+        let chunks: Vec<Rows> = (0..n.div_ceil(CHUNK))
             .into_par_iter()
             .map(|c| {
                 let (a, b) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
                 let mut counts = Vec::with_capacity(b - a);
                 let mut partners = Vec::with_capacity((b - a) * 4);
                 let mut springs = Vec::with_capacity((b - a) * 4);
+                let mut slots = Vec::new();
                 for i in a..b {
                     let before = partners.len();
                     let (pi, ri) = (pos[i], radius[i]);
@@ -349,17 +361,22 @@ impl NeighbourList {
                         let cut = ri + radius[j as usize] + sc;
                         if (pos[j as usize] - pi).norm_squared() < cut * cut {
                             let pid = ids[j as usize];
-                            let spring = old_row
+                            let found = old_row
                                 .clone()
-                                .find(|&oe| old_ids[old.partner[oe] as usize] == pid)
-                                .map_or(Vec3::zeros(), |oe| old.spring[oe]);
+                                .find(|&oe| old_ids[old.partner[oe] as usize] == pid);
                             partners.push(j);
-                            springs.push(spring);
+                            springs.push(found.map_or(Vec3::zeros(), |oe| old.spring[oe]));
+                            if wet {
+                                slots.push(match found {
+                                    Some(oe) if old_wet => old.wet[oe],
+                                    _ => NOT_STARTED,
+                                });
+                            }
                         }
                     }
                     counts.push((partners.len() - before) as u32);
                 }
-                (counts, partners, springs)
+                (counts, partners, springs, slots)
             })
             .collect();
         let total: usize = chunks.iter().map(|c| c.1.len()).sum();
@@ -367,12 +384,14 @@ impl NeighbourList {
             offsets: Vec::with_capacity(n + 1),
             partner: Vec::with_capacity(total),
             spring: Vec::with_capacity(total),
+            wet: Vec::with_capacity(if wet { total } else { 0 }),
         };
         cl.offsets.push(0);
-        for (counts, partners, springs) in &chunks {
+        for (counts, partners, springs, slots) in &chunks {
             push_rows(&mut cl.offsets, counts);
             cl.partner.extend_from_slice(partners);
             cl.spring.extend_from_slice(springs);
+            cl.wet.extend_from_slice(slots);
         }
         self.contacts = cl;
         self.ref_pos.clear();
@@ -394,6 +413,7 @@ impl NeighbourList {
         (self.offsets.capacity() + self.partner.capacity()) * 4
             + (c.offsets.capacity() + c.partner.capacity()) * 4
             + c.spring.capacity() * std::mem::size_of::<Vec3>()
+            + c.wet.capacity() * 8
             + self.ref_pos.capacity() * 12
     }
 }
@@ -423,5 +443,54 @@ impl NeighbourList {
         self.skin = skin;
         self.contact_skin = contact_skin.min(skin);
         self
+    }
+
+    /// The same list, whose next builds carry (`true`) or drop the wet damping slots of
+    /// the contact list.
+    pub(crate) fn with_wet(mut self, wet: bool) -> NeighbourList {
+        self.wet = wet;
+        self
+    }
+}
+
+/// What a list keeps besides its rows and springs: the skins, the reference positions
+/// and margin of the skin tests, the drift since the Verlet build and the build counts
+/// (the re-sort of the storage follows the Verlet build count). A saved world state
+/// ([`crate::world::WorldState`]) carries it, so that a restored list rebuilds when the
+/// saved one would have.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct Bookkeeping {
+    pub(crate) skin: f64,
+    pub(crate) contact_skin: f64,
+    pub(crate) ref_pos: Vec<[f32; 3]>,
+    pub(crate) ref_margin: f64,
+    pub(crate) drift: f64,
+    pub(crate) builds: u64,
+    pub(crate) contact_builds: u64,
+}
+
+impl NeighbourList {
+    /// A copy of the list's [`Bookkeeping`].
+    pub(crate) fn bookkeeping(&self) -> Bookkeeping {
+        Bookkeeping {
+            skin: self.skin,
+            contact_skin: self.contact_skin,
+            ref_pos: self.ref_pos.clone(),
+            ref_margin: self.ref_margin,
+            drift: self.drift,
+            builds: self.builds,
+            contact_builds: self.contact_builds,
+        }
+    }
+
+    /// Sets the list's [`Bookkeeping`] (the rows and springs are the caller's to set).
+    pub(crate) fn set_bookkeeping(&mut self, b: Bookkeeping) {
+        self.skin = b.skin;
+        self.contact_skin = b.contact_skin;
+        self.ref_pos = b.ref_pos;
+        self.ref_margin = b.ref_margin;
+        self.drift = b.drift;
+        self.builds = b.builds;
+        self.contact_builds = b.contact_builds;
     }
 }

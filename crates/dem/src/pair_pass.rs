@@ -22,6 +22,7 @@
 //! +0.0), so neither the grouping nor the contact skin changes a bit of the result.
 
 use crate::contact::block::{self, Block, LANES};
+use crate::contact::wet::{NOT_STARTED, WetModel};
 use crate::contact::{ContactInput, ContactLaw};
 use crate::neighbour::ROWS;
 use crate::{MaterialTable, PairProperties, Vec3};
@@ -48,7 +49,19 @@ pub(crate) struct Window<'a> {
     pub(crate) force: &'a mut [Vec3],
     pub(crate) torque: &'a mut [Vec3],
     pub(crate) springs: &'a mut [Vec3],
+    /// The wet damping slots of its entries (empty without the wet model).
+    pub(crate) wet: &'a mut [f64],
     pub(crate) far: &'a mut Vec<FarShare>,
+}
+
+/// The wet-collision model and the surrounding fluid of each particle, for the pair
+/// pass ([`crate::contact::wet`]).
+pub(crate) struct WetPass<'a> {
+    pub(crate) model: &'a WetModel,
+    pub(crate) viscosity: &'a [f64],
+    pub(crate) density: &'a [f64],
+    /// The coupling's added masses m_a (kg), empty without fluid terms.
+    pub(crate) added_mass: &'a [f64],
 }
 
 /// The read-only inputs of the pair pass: the contact list's rows and the particles.
@@ -67,6 +80,9 @@ pub(crate) struct PairPass<'a> {
     /// The pair properties when every particle has the same material (then set once per
     /// block instead of once per lane).
     pub(crate) uniform: Option<PairProperties>,
+    /// The wet model, when on: every lane then takes the scalar law with the damping
+    /// fixed at the start of its contact.
+    pub(crate) wet: Option<WetPass<'a>>,
     pub(crate) h: f64,
 }
 
@@ -102,6 +118,7 @@ impl PairPass<'_> {
             force,
             torque,
             springs,
+            wet,
             far,
         } = w;
         let n = self.pos.len();
@@ -109,7 +126,10 @@ impl PairPass<'_> {
         let base = self.offsets[rows.start] as usize;
         let end = start + force.len();
         far.clear();
-        let form = block::block_form(&self.law);
+        let form = match self.wet {
+            Some(_) => None,
+            None => block::block_form(&self.law),
+        };
         let damped = form.is_some_and(|f| f.0);
         let kin = Kin {
             pos: &self.pos[..n],
@@ -169,11 +189,15 @@ impl PairPass<'_> {
                 None => {
                     for l in 0..entries {
                         let (b, s) = (&mut blocks[l / LANES], l % LANES);
+                        let slot = wet.get_mut(e0 + l - base);
                         if touches(b, s) {
-                            self.scalar_lane(b, s, own[l] as usize, part[l] as usize);
+                            self.scalar_lane(b, s, own[l] as usize, part[l] as usize, slot);
                         } else {
                             for v in [&mut b.hist, &mut b.force, &mut b.torque_i, &mut b.torque_j] {
                                 put(v, s, &Vec3::zeros());
+                            }
+                            if let Some(slot) = slot {
+                                *slot = NOT_STARTED;
                             }
                         }
                     }
@@ -243,8 +267,9 @@ impl PairPass<'_> {
         }
     }
 
-    /// Lane `s` of `b`, the pair (i, j), by the scalar law, for laws without a block form.
-    fn scalar_lane(&self, b: &mut Block, s: usize, i: usize, j: usize) {
+    /// Lane `s` of `b`, the pair (i, j), by the scalar law, for laws without a block form
+    /// and for wet collisions (`slot`: the pair's wet damping slot).
+    fn scalar_lane(&self, b: &mut Block, s: usize, i: usize, j: usize, slot: Option<&mut f64>) {
         let (ri, rj) = (b.ri[s], b.rj[s]);
         let rs = ri + rj;
         let dist = b.dist2[s].sqrt();
@@ -270,11 +295,26 @@ impl PairPass<'_> {
             dt: self.h,
         };
         let mut hist = get(&b.hist, s);
-        let o = self.law.evaluate(
-            self.mats.pair(self.mat[i] as usize, self.mat[j] as usize),
-            &input,
-            &mut hist,
-        );
+        let mut pair = *self.mats.pair(self.mat[i] as usize, self.mat[j] as usize);
+        if let (Some(w), Some(slot)) = (&self.wet, slot) {
+            if *slot == NOT_STARTED {
+                // The pair is in one fluid: the mean of what its two particles see.
+                let mu = 0.5 * (w.viscosity[i] + w.viscosity[j]);
+                let rho_f = 0.5 * (w.density[i] + w.density[j]);
+                let mi = w.model.params.effective_mass(b.mi[s], ri, rho_f);
+                let mj = w.model.params.effective_mass(b.mj[s], rj, rho_f);
+                let speed = (-vc.dot(&nrm)).max(0.0);
+                // The inertia the DEM accelerates, with the coupling's added masses.
+                let ma = |k: usize| w.added_mass.get(k).copied().unwrap_or(0.0);
+                let (ii, ij) = (b.mi[s] + ma(i), b.mj[s] + ma(j));
+                let ratio = ii * ij / (ii + ij) / input.m_star;
+                *slot =
+                    w.model
+                        .coefficient(&pair, mi * mj / (mi + mj), input.r_star, speed, mu, ratio);
+            }
+            pair.damping = *slot;
+        }
+        let o = self.law.evaluate(&pair, &input, &mut hist);
         let arm = nrm.cross(&o.tangential_force);
         put(&mut b.hist, s, &hist);
         put(&mut b.force, s, &o.force);

@@ -66,6 +66,19 @@ pub struct FluidTermsMut<'a> {
     pub added_mass: &'a mut [f64],
 }
 
+/// The surrounding fluid of every particle, by storage index, for the wet-collision
+/// model ([`crate::contact::wet`], [`Particles::wet_fluid_mut`]): held until changed,
+/// each entry following its particle through re-sorts and removals.
+#[derive(Debug)]
+pub struct WetFluidMut<'a> {
+    /// Dynamic viscosity μ ≥ 0 of the fluid around the particle (Pa s); 0 (the default)
+    /// makes its contacts dry (St = ∞).
+    pub viscosity: &'a mut [f64],
+    /// Density ρ_f ≥ 0 of the fluid around the particle (kg/m³), for the added mass of
+    /// the Stokes number; 0 when first allocated.
+    pub density: &'a mut [f64],
+}
+
 /// The particle arrays.
 #[derive(Clone, Debug, Default)]
 pub struct Particles {
@@ -93,6 +106,12 @@ pub struct Particles {
     /// Whether the fluid terms were ever handed out for writing: until then the four
     /// arrays above are empty and the kicks are those of a dry run.
     pub(crate) fluid: bool,
+    /// Viscosity μ (Pa s) and density ρ_f (kg/m³) of the fluid around each particle, for
+    /// wet collisions; empty until `wet` is set.
+    pub(crate) fluid_viscosity: Vec<f64>,
+    pub(crate) fluid_density: Vec<f64>,
+    /// Whether the wet fluid properties were ever handed out for writing.
+    pub(crate) wet: bool,
     /// index of each id, `u32::MAX` once removed.
     index_of_id: Vec<u32>,
 }
@@ -155,6 +174,10 @@ impl Particles {
             self.added_mass.push(0.0);
             self.fluid_impulse.push(Vec3::zeros());
         }
+        if self.wet {
+            self.fluid_viscosity.push(0.0);
+            self.fluid_density.push(0.0);
+        }
         Ok(id)
     }
 
@@ -180,6 +203,10 @@ impl Particles {
             self.fluid_velocity.swap_remove(i);
             self.added_mass.swap_remove(i);
             self.fluid_impulse.swap_remove(i);
+        }
+        if self.wet {
+            self.fluid_viscosity.swap_remove(i);
+            self.fluid_density.swap_remove(i);
         }
         self.index_of_id[moved as usize] = i as u32;
         self.index_of_id[id as usize] = NONE;
@@ -209,6 +236,10 @@ impl Particles {
             apply(&mut self.fluid_velocity, order);
             apply(&mut self.added_mass, order);
             apply(&mut self.fluid_impulse, order);
+        }
+        if self.wet {
+            apply(&mut self.fluid_viscosity, order);
+            apply(&mut self.fluid_density, order);
         }
         for (k, &id) in self.id.iter().enumerate() {
             self.index_of_id[id as usize] = k as u32;
@@ -346,6 +377,33 @@ impl Particles {
             .for_each(|j| *j = Vec3::zeros());
     }
 
+    /// The surrounding fluid's viscosity and density, mutable, by storage index: what a
+    /// coupling sets for the wet-collision model ([`WetFluidMut`]). The first call
+    /// allocates them, zero (dry), for every particle; particles added later start at
+    /// zero. The values are checked (finite, ≥ 0) at the next [`crate::World::run`].
+    pub fn wet_fluid_mut(&mut self) -> WetFluidMut<'_> {
+        if !self.wet {
+            let n = self.len();
+            self.fluid_viscosity = vec![0.0; n];
+            self.fluid_density = vec![0.0; n];
+            self.wet = true;
+        }
+        WetFluidMut {
+            viscosity: &mut self.fluid_viscosity,
+            density: &mut self.fluid_density,
+        }
+    }
+    /// Viscosity of the fluid around each particle (Pa s), by storage index; empty until
+    /// [`Particles::wet_fluid_mut`] is first called.
+    pub fn fluid_viscosities(&self) -> &[f64] {
+        &self.fluid_viscosity
+    }
+    /// Density of the fluid around each particle (kg/m³), by storage index; empty until
+    /// [`Particles::wet_fluid_mut`] is first called.
+    pub fn fluid_densities(&self) -> &[f64] {
+        &self.fluid_density
+    }
+
     /// Heap bytes held by the arrays (the fluid terms' 64 B a particle included once
     /// allocated).
     pub fn memory_bytes(&self) -> usize {
@@ -365,7 +423,9 @@ impl Particles {
                 + self.mass.capacity()
                 + self.inertia.capacity()
                 + self.drag.capacity()
-                + self.added_mass.capacity())
+                + self.added_mass.capacity()
+                + self.fluid_viscosity.capacity()
+                + self.fluid_density.capacity())
                 * 8
             + self.material.capacity() * 4
             + self.index_of_id.capacity() * 4

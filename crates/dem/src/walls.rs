@@ -9,6 +9,7 @@
 //! surface point. Walls translate rigidly at a prescribed velocity (m/s); the contact sees
 //! that velocity. The rigid wall of a material with E = ∞ gives E* = E_p/(1 − ν_p²).
 
+use crate::contact::wet::NOT_STARTED;
 use crate::remap::OldRows;
 use crate::stl::StlMesh;
 use crate::{DemError, Vec3};
@@ -251,12 +252,16 @@ pub(crate) struct WallLists {
     pub(crate) offsets: Vec<u32>,
     pub(crate) wall: Vec<u32>,
     pub(crate) history: Vec<Vec3>,
+    /// The damping coefficient each entry's contact took when it started, for wet
+    /// collisions (`NOT_STARTED` while apart); empty unless the world has the wet model.
+    pub(crate) wet: Vec<f64>,
 }
 
 impl WallLists {
     /// Rebuilds: wall w is listed for particle i if the gap is below R_i + skin. Springs
     /// are carried over by particle id (`old_ids`: the ids of the storage slots at the
-    /// last build) and wall index.
+    /// last build) and wall index, and so are the wet damping slots when `wet`.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn build(
         &mut self,
         walls: &[Wall],
@@ -265,8 +270,10 @@ impl WallLists {
         ids: &[u64],
         old_ids: &[u64],
         skin: f64,
+        wet: bool,
     ) {
         let old = std::mem::take(self);
+        let old_wet = old.wet.len() == old.history.len();
         let old_index = OldRows::new(old_ids, ids);
         let old_rows = old.offsets.len().saturating_sub(1);
         self.offsets.reserve_exact(pos.len() + 1);
@@ -278,18 +285,23 @@ impl WallLists {
             });
             for (w, wall) in walls.iter().enumerate() {
                 if wall.gap(&pos[i], radius[i] + skin).is_some() {
-                    let h = old_row
-                        .clone()
-                        .find(|&e| old.wall[e] as usize == w)
-                        .map_or(Vec3::zeros(), |e| old.history[e]);
+                    let found = old_row.clone().find(|&e| old.wall[e] as usize == w);
                     self.wall.push(w as u32);
-                    self.history.push(h);
+                    self.history
+                        .push(found.map_or(Vec3::zeros(), |e| old.history[e]));
+                    if wet {
+                        self.wet.push(match found {
+                            Some(e) if old_wet => old.wet[e],
+                            _ => NOT_STARTED,
+                        });
+                    }
                 }
             }
             self.offsets.push(self.wall.len() as u32);
         }
         self.wall.shrink_to_fit();
         self.history.shrink_to_fit();
+        self.wet.shrink_to_fit();
     }
 
     /// Whether no (particle, wall) pair is listed.
@@ -308,5 +320,6 @@ impl WallLists {
     pub(crate) fn memory_bytes(&self) -> usize {
         (self.offsets.capacity() + self.wall.capacity()) * 4
             + self.history.capacity() * std::mem::size_of::<Vec3>()
+            + self.wet.capacity() * 8
     }
 }

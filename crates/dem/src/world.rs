@@ -40,15 +40,19 @@
 //! `particles().ids()[i]`. A world that never had fluid terms set runs the plain kicks,
 //! which read none of them.
 
+use crate::contact::wet::{CoefficientTable, NOT_STARTED, WetCollisions, WetModel};
 use crate::contact::{ContactInput, ContactLaw};
 use crate::integrate::{MIN_LEN, first_non_finite, kick_check, kick_drift};
 use crate::neighbour::{NeighbourList, ROWS};
-use crate::pair_pass::{FarShare, PairPass, Window};
-use crate::particles::{FluidTermsMut, ParticleSpec, Particles};
+use crate::pair_pass::{FarShare, PairPass, WetPass, Window};
+use crate::particles::{FluidTermsMut, ParticleSpec, Particles, WetFluidMut};
 use crate::timestep::{StepLimits, SubCycling, TimeStepPolicy, hertz_contact_time, rayleigh_time};
 use crate::walls::{Wall, WallLists};
 use crate::{DemError, MaterialTable, NormalModel, PairProperties, Vec3};
 use rayon::prelude::*;
+
+mod state;
+pub use state::{WORLD_STATE_FORMAT, WorldState};
 
 /// What to do with particles overlapping at the start.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -146,6 +150,8 @@ pub struct World {
     step: u64,
     time: f64,
     needs_init: bool,
+    /// The wet-collision model, when on ([`World::set_wet_collisions`]).
+    wet: Option<WetModel>,
 }
 
 impl World {
@@ -202,6 +208,7 @@ impl World {
             step: 0,
             time: 0.0,
             needs_init: true,
+            wet: None,
         })
     }
 
@@ -300,6 +307,59 @@ impl World {
             out.iter_mut().for_each(|j| *j = Vec3::zeros());
         }
         Ok(())
+    }
+
+    /// Switches the wet-collision model of Legendre et al. (2006) on (`Some`) or off
+    /// (see [`crate::contact::wet`]): each contact that starts takes the restitution
+    /// e_dry exp(−β/St) of its impact Stokes number, none below St_c, and keeps it until
+    /// it ends (a contact touching when the model is switched on takes it from its
+    /// approach speed at the next step). The fluid around each particle is set with
+    /// [`World::wet_fluid_mut`] (allocated here, zero: dry, until set). Switching it on
+    /// tabulates the damping coefficient against the restitution (64 integrations of
+    /// the contact oscillator, about 0.1 s) unless the model is on already; refused for
+    /// damping `none` or a parameter out of range.
+    pub fn set_wet_collisions(&mut self, model: Option<WetCollisions>) -> Result<(), DemError> {
+        match model {
+            None => self.wet = None,
+            Some(params) => {
+                params.validate()?;
+                match &mut self.wet {
+                    Some(w) => w.params = params,
+                    None => {
+                        let table = CoefficientTable::new(self.law.damping)?;
+                        self.wet = Some(WetModel { params, table });
+                        self.particles.wet_fluid_mut();
+                    }
+                }
+            }
+        }
+        // The lists take their slots now (a contact already touching starts its wet
+        // restitution at the next step) and carry them from their next builds on,
+        // without re-initialising the world.
+        let on = self.wet.is_some();
+        self.nlist = std::mem::take(&mut self.nlist).with_wet(on);
+        let slots = |n: usize| if on { vec![NOT_STARTED; n] } else { Vec::new() };
+        if self.nlist.contacts.wet.len() != self.nlist.contacts.spring.len() || !on {
+            self.nlist.contacts.wet = slots(self.nlist.contacts.spring.len());
+        }
+        if self.wlists.wet.len() != self.wlists.history.len() || !on {
+            self.wlists.wet = slots(self.wlists.history.len());
+        }
+        Ok(())
+    }
+
+    /// The wet-collision parameters, when the model is on.
+    pub fn wet_collisions(&self) -> Option<&WetCollisions> {
+        self.wet.as_ref().map(|w| &w.params)
+    }
+
+    /// The viscosity and density of the fluid around each particle, mutable, by storage
+    /// index, without forcing a list rebuild: the wet-collision model's inputs, set by a
+    /// coupling once per fluid step (a bead may be in air or in water). Read only while
+    /// the model is on ([`World::set_wet_collisions`]); checked at the next
+    /// [`World::run`] (finite, ≥ 0).
+    pub fn wet_fluid_mut(&mut self) -> WetFluidMut<'_> {
+        self.particles.wet_fluid_mut()
     }
 
     /// Resets the drag impulse of every particle to zero, without forcing a list rebuild.
@@ -528,6 +588,9 @@ impl World {
         if self.particles.fluid {
             self.check_fluid_terms()?;
         }
+        if self.wet.is_some() {
+            self.check_wet_fluid()?;
+        }
         if self.needs_init {
             self.plan_substeps()?;
             self.initialize()?;
@@ -574,6 +637,24 @@ impl World {
         self.compute_forces(h);
         if close && kick_check(&mut self.particles, g, 0.5 * h) {
             self.non_finite()?;
+        }
+        Ok(())
+    }
+
+    /// The wet fluid properties' check of [`World::run`].
+    fn check_wet_fluid(&self) -> Result<(), DemError> {
+        let p = &self.particles;
+        for (name, values) in [
+            ("fluid viscosity", &p.fluid_viscosity),
+            ("fluid density", &p.fluid_density),
+        ] {
+            if let Some(&v) = values.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+                return Err(DemError::InvalidParameter {
+                    name,
+                    value: v,
+                    reason: "must be finite and ≥ 0",
+                });
+            }
         }
         Ok(())
     }
@@ -749,22 +830,29 @@ impl World {
             }
             self.particles.permute(&order);
         }
+        let wet = self.wet.is_some();
         self.nlist = std::mem::take(&mut self.nlist)
-            .with_skins(skin, skin * self.params.contact_skin_fraction);
+            .with_skins(skin, skin * self.params.contact_skin_fraction)
+            .with_wet(wet);
         let old_ids = self.ids_at_build.take();
         let p = &self.particles;
         let old = old_ids.as_deref().unwrap_or(&p.id);
         self.nlist.build(&p.position, &p.radius, &p.id, old);
         self.wlists
-            .build(&self.walls, &p.position, &p.radius, &p.id, old, skin);
+            .build(&self.walls, &p.position, &p.radius, &p.id, old, skin, wet);
         self.wall_disp_at_build = self.walls.iter().map(|w| w.displacement).collect();
+        self.uniform_pair = self.uniform_pair_of();
+    }
+
+    /// The pair properties when every particle has the same material.
+    fn uniform_pair_of(&self) -> Option<PairProperties> {
         let mat = &self.particles.material;
-        self.uniform_pair = match mat.first() {
+        match mat.first() {
             Some(&m) if mat.iter().all(|&k| k == m) => {
                 Some(*self.materials.pair(m as usize, m as usize))
             }
             _ => None,
-        };
+        }
     }
 
     /// Adds the contact forces and torques of the current state to the (zeroed) force
@@ -787,13 +875,19 @@ impl World {
         self.far.resize_with(n_chunks, Vec::new);
         let cl = &mut nl.contacts;
         // The springs of each chunk's entries.
+        // The wet slots of each chunk's entries (empty slices without the wet model).
+        let wet_on = cl.wet.len() == cl.spring.len() && self.wet.is_some();
         let mut slots = Vec::with_capacity(n_chunks);
         let mut rest = &mut cl.spring[..];
+        let mut wet_rest = &mut cl.wet[..];
         for c in 0..n_chunks {
             let (a, b) = (cl.offsets[c * ROWS], cl.offsets[((c + 1) * ROWS).min(n)]);
             let (head, tail) = std::mem::take(&mut rest).split_at_mut((b - a) as usize);
-            slots.push(Some(head));
+            let len = if wet_on { (b - a) as usize } else { 0 };
+            let (wet_head, wet_tail) = std::mem::take(&mut wet_rest).split_at_mut(len);
+            slots.push(Some((head, wet_head)));
             rest = tail;
+            wet_rest = wet_tail;
         }
         let ctx = PairPass {
             law: self.law,
@@ -808,6 +902,12 @@ impl World {
             inr: &p.inertia,
             mat: &p.material,
             uniform: self.uniform_pair,
+            wet: self.wet.as_ref().filter(|_| wet_on).map(|model| WetPass {
+                model,
+                viscosity: &p.fluid_viscosity,
+                density: &p.fluid_density,
+                added_mass: &p.added_mass,
+            }),
             h,
         };
         for phase in 0..3 {
@@ -821,7 +921,7 @@ impl World {
                 .skip(phase)
                 .step_by(3)
             {
-                let Some(springs) = slot.take() else {
+                let Some((springs, wet)) = slot.take() else {
                     continue;
                 };
                 let (ws, we) = ((c * ROWS).saturating_sub(ROWS), ((c + 2) * ROWS).min(n));
@@ -838,6 +938,7 @@ impl World {
                     force: fw,
                     torque: tw,
                     springs,
+                    wet,
                     far,
                 });
             }
@@ -864,6 +965,12 @@ impl World {
         let walls = &self.walls;
         let wl = &mut self.wlists;
         let p = &mut self.particles;
+        let wet = self
+            .wet
+            .as_ref()
+            .filter(|_| wl.wet.len() == wl.history.len());
+        let (viscosity, fluid_density) = (&p.fluid_viscosity, &p.fluid_density);
+        let added_mass = &p.added_mass;
         let (pos, vel, om, rad, mass, inr, mat) = (
             &p.position,
             &p.velocity,
@@ -879,27 +986,35 @@ impl World {
         let n = pos.len();
         let mut hist_rows = Vec::with_capacity(n.div_ceil(MIN_LEN));
         let mut rest = &mut wl.history[..];
+        let mut wet_rest = &mut wl.wet[..];
         for c in 0..n.div_ceil(MIN_LEN) {
             let len = (offsets[((c + 1) * MIN_LEN).min(n)] - offsets[c * MIN_LEN]) as usize;
             let (a, b) = std::mem::take(&mut rest).split_at_mut(len);
-            hist_rows.push(a);
+            let wet_len = if wet.is_some() { len } else { 0 };
+            let (wa, wb) = std::mem::take(&mut wet_rest).split_at_mut(wet_len);
+            hist_rows.push((a, wa));
             rest = b;
+            wet_rest = wb;
         }
         p.force
             .par_chunks_mut(MIN_LEN)
             .zip(p.torque.par_chunks_mut(MIN_LEN))
             .zip(hist_rows.into_par_iter())
             .enumerate()
-            .for_each(|(c, ((fo, to), hist))| {
+            .for_each(|(c, ((fo, to), (hist, slots)))| {
                 let base = offsets[c * MIN_LEN] as usize;
                 for (k, (f, t)) in fo.iter_mut().zip(to.iter_mut()).enumerate() {
                     let i = c * MIN_LEN + k;
                     for e in offsets[i] as usize..offsets[i + 1] as usize {
                         let wall = &walls[wall_of[e] as usize];
                         let hist = &mut hist[e - base];
+                        let slot = slots.get_mut(e - base);
                         let r = rad[i];
                         let Some((gap, n)) = wall.gap(&pos[i], r) else {
                             *hist = Vec3::zeros();
+                            if let Some(slot) = slot {
+                                *slot = NOT_STARTED;
+                            }
                             continue;
                         };
                         let delta = r - gap;
@@ -915,8 +1030,22 @@ impl World {
                             i_star: inr[i],
                             dt: h,
                         };
-                        let o =
-                            law.evaluate(mats.pair(mat[i] as usize, wall.material), &input, hist);
+                        let mut pair = *mats.pair(mat[i] as usize, wall.material);
+                        if let (Some(w), Some(slot)) = (wet, slot) {
+                            if *slot == NOT_STARTED {
+                                // A wall has infinite mass and radius: m* and R* are the
+                                // particle's own (with its added mass).
+                                let m_eff = w.params.effective_mass(mass[i], r, fluid_density[i]);
+                                let speed = (-vc.dot(&n)).max(0.0);
+                                // The inertia the DEM accelerates, with the coupling's
+                                // added mass.
+                                let ma = added_mass.get(i).copied().unwrap_or(0.0);
+                                let ratio = (mass[i] + ma) / mass[i];
+                                *slot = w.coefficient(&pair, m_eff, r, speed, viscosity[i], ratio);
+                            }
+                            pair.damping = *slot;
+                        }
+                        let o = law.evaluate(&pair, &input, hist);
                         let arm = n.cross(&o.tangential_force);
                         *f += o.force;
                         *t += -arm * li + o.rolling_torque;

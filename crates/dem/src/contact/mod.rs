@@ -12,9 +12,11 @@ pub mod law;
 pub mod normal;
 pub mod rolling;
 pub mod tangential;
+pub mod wet;
 
 pub use damping::DampingModel;
 pub use law::{ContactInput, ContactLaw, ContactOutput};
 pub use normal::NormalModel;
 pub use rolling::RollingModel;
 pub use tangential::{TangentialModel, tangential_force};
+pub use wet::WetCollisions;
