@@ -56,6 +56,24 @@ pub enum FlowError {
         /// The value found.
         value: f64,
     },
+    /// In a domain sealed by walls and periodic sides, the void fraction's volume
+    /// changed over the step: the mixture is incompressible, so the change is a volume
+    /// source that the pressure solve cannot satisfy (a particle leaving the fluid's
+    /// grid, a void fraction that does not conserve the particles' volume).
+    #[error(
+        "step {step}: the void fraction's volume changed by {change:.3e} m³ ({relative:.3e} of the particles' {solid:.3e} m³) in a domain sealed by walls; expected a change under {max:e} of it",
+        max = crate::MAX_VOLUME_SOURCE
+    )]
+    VolumeSource {
+        /// The step number.
+        step: u64,
+        /// Σ (εⁿ⁺¹ − εⁿ) V (m³).
+        change: f64,
+        /// Σ (1 − εⁿ⁺¹) V (m³).
+        solid: f64,
+        /// `|change| / solid`.
+        relative: f64,
+    },
     /// An input that cannot be used (a non-positive time step, a wrong grid, …).
     #[error("invalid input: {0}")]
     InvalidInput(String),

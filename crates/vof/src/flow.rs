@@ -78,6 +78,16 @@ pub struct VoidFraction<'a> {
     pub new: &'a CellField,
 }
 
+/// The largest change of the void fraction's volume over a step, relative to the
+/// particles' volume `Σ (1 − ε) V`, that a domain sealed by walls and periodic sides
+/// accepts. The mixture is incompressible, so in a sealed domain `Σ ∂ε/∂t V` is zero
+/// but for the caps of particles pressed into a wall by their DEM contacts, which lie
+/// outside the grid: their change is a few 1e-7 of the particles' volume per step in a
+/// suspension of 1 mm beads against the walls (overlaps of ~1e-3 d). 1e-5 passes that
+/// and stops a void fraction that loses volume or a source from outside, which removing
+/// the mean of the pressure equation's right-hand side would hide.
+pub const MAX_VOLUME_SOURCE: f64 = 1e-5;
+
 /// Optional inputs of a step from other components; [`Forcing::default`] is none (and
 /// costs nothing).
 #[derive(Clone, Copy, Debug, Default)]
@@ -433,6 +443,46 @@ impl FlowModel {
         }
     }
 
+    /// Refuses a step whose void fraction changes its volume in a sealed domain
+    /// ([`FlowError::VolumeSource`]).
+    fn check_volume_source(&self) -> Result<(), FlowError> {
+        use sluice_mesh::{PatchKind, Side};
+        let b = &self.boundaries;
+        let sealed = Side::ALL
+            .iter()
+            .map(|&s| b.default_kind(s))
+            .chain(b.patches().iter().map(|p| &p.kind))
+            .all(|k| {
+                matches!(
+                    k,
+                    PatchKind::NoSlipWall | PatchKind::FreeSlipWall | PatchKind::Periodic
+                )
+            });
+        if !sealed {
+            return Ok(());
+        }
+        let (mut change, mut solid) = (0.0, 0.0);
+        self.eps_cell[1].for_each_interior(|[i, j, k], e1| {
+            let v = self.grid.cell_volume();
+            change += (e1 - self.eps_cell[0].get(i, j, k)) * v;
+            solid += (1.0 - e1) * v;
+        });
+        let relative = if solid > 0.0 {
+            change.abs() / solid
+        } else {
+            0.0
+        };
+        if relative > MAX_VOLUME_SOURCE || (solid == 0.0 && change != 0.0) {
+            return Err(FlowError::VolumeSource {
+                step: self.steps,
+                change,
+                solid,
+                relative,
+            });
+        }
+        Ok(())
+    }
+
     /// Advances one step of `dt` seconds with the optional `forcing`.
     pub fn step(&mut self, dt: f64, forcing: &Forcing<'_>) -> Result<StepInfo, FlowError> {
         self.step_with_transport(dt, forcing, None)
@@ -464,6 +514,7 @@ impl FlowModel {
                 )?;
                 cell_to_face(&self.eps_cell[c], &mut self.eps_face[c])?;
             }
+            self.check_volume_source()?;
             true
         } else {
             false

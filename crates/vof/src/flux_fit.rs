@@ -75,6 +75,24 @@ impl FluxFit {
         })
     }
 
+    /// The potential ψ of the last fit (zero before the first), the warm start of the
+    /// next fit's solve.
+    pub(crate) fn potential(&self) -> &CellField {
+        &self.psi
+    }
+
+    /// Sets the interior of ψ, the warm start of the next fit's solve (a restored run's),
+    /// and fills its ghosts as a fit does.
+    pub(crate) fn set_potential(
+        &mut self,
+        psi: &CellField,
+        boundaries: &Boundaries,
+    ) -> Result<(), FlowError> {
+        self.psi.copy_from(psi)?;
+        fill_ghosts(&mut self.psi, boundaries, 0.0, pressure_bc)?;
+        Ok(())
+    }
+
     /// A face field for the caller to build the corrected velocity in.
     pub(crate) fn velocity_mut(&mut self) -> &mut StaggeredVector {
         &mut self.velocity

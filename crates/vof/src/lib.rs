@@ -85,7 +85,9 @@ pub mod timestep;
 mod two_phase;
 
 pub use error::{FlowError, SolveError};
-pub use flow::{FlowModel, FlowParams, Forcing, MassTransport, StepInfo, VoidFraction};
+pub use flow::{
+    FlowModel, FlowParams, Forcing, MAX_VOLUME_SOURCE, MassTransport, StepInfo, VoidFraction,
+};
 pub use formulation::Formulation;
 pub use interface::{
     AlgebraicParams, AlgebraicScheme, GeometricParams, GeometricScheme, InterfaceScheme,

@@ -217,7 +217,9 @@ impl TwoPhaseModel {
     }
 
     /// The state to save in a checkpoint (copies of γ, u and p with the time and step).
-    /// Runs without particles only: a coupled run also carries the void fraction.
+    /// A coupled run also saves the void fraction of the last step (restored with
+    /// [`TwoPhaseModel::set_void_fraction`]) and the flux fit's potential
+    /// ([`TwoPhaseModel::flux_fit_potential`]).
     pub fn state(&self) -> FlowState {
         FlowState {
             time: self.flow.time(),
@@ -336,6 +338,39 @@ impl TwoPhaseModel {
         fill_ghosts(&mut self.eps_cell, &boundaries, t, zero_gradient)?;
         cell_to_face(&self.eps_cell, &mut self.eps_face)?;
         Ok(())
+    }
+
+    /// The potential ψ of the last fit of the transport flux to a step's void fractions
+    /// (`∇²ψ = −(ε^{n+1} − ε^n)/Δt − ∇·φ`, which [`TwoPhaseModel::step`] solves so that
+    /// γ = 1 stays 1 among moving particles), the warm start of the next fit's solve; `None` before the first step with a void fraction. With
+    /// [`TwoPhaseModel::state`] and the void fraction
+    /// ([`TwoPhaseModel::set_void_fraction`]) it is what a coupled run's checkpoint
+    /// saves of the model.
+    pub fn flux_fit_potential(&self) -> Option<&CellField> {
+        self.flux_fit.as_ref().map(FluxFit::potential)
+    }
+
+    /// Sets ψ, saved by [`TwoPhaseModel::flux_fit_potential`] from a model built the
+    /// same way, so the next fit starts where the saved run's would have (building the
+    /// fit if this model has not taken a step with a void fraction yet). Errors on
+    /// another grid, a non-finite ψ (naming the cell), or outlets at different pressures
+    /// (as the first step with a void fraction would).
+    pub fn restore_flux_fit_potential(&mut self, psi: &CellField) -> Result<(), FlowError> {
+        psi.check_same_grid(self.flow.grid())?;
+        if let Some((cell, v)) = psi.find_interior(|v| !v.is_finite()) {
+            return Err(FlowError::InvalidInput(format!(
+                "flux-fit potential {v} at cell {cell:?}; expected a finite value"
+            )));
+        }
+        let boundaries = self.flow.boundaries().clone();
+        if self.flux_fit.is_none() {
+            let params = self.flow.params().pressure;
+            self.flux_fit = Some(FluxFit::new(self.flow.grid(), &boundaries, params)?);
+        }
+        self.flux_fit
+            .as_mut()
+            .expect("built above")
+            .set_potential(psi, &boundaries)
     }
 
     /// Sets the face velocity (e.g. an initial stream); see [`FlowModel::set_velocity`].

@@ -262,3 +262,44 @@ fn a_porous_blob_moving_through_a_full_tank_keeps_gamma_one() {
         );
     }
 }
+
+/// In a box sealed by walls the mixture cannot change its volume: a void fraction whose
+/// particles' volume shrinks by 1 % over the step (a bead leaving the fluid's grid) is
+/// refused with the change, where removing the pressure equation's mean would hide it.
+#[test]
+fn a_sealed_box_refuses_a_void_fraction_that_changes_its_volume() {
+    let g = grid();
+    let old = layer(&g);
+    let shrunk = CellField::from_fn(&g, |x| {
+        let e = old.get((x.x / 0.005) as isize, 0, (x.z / (H / 20.0)) as isize);
+        1.0 - 0.99 * (1.0 - e)
+    });
+    let forcing = Forcing {
+        void_fraction: Some(VoidFraction {
+            old: &old,
+            new: &shrunk,
+        }),
+        ..Forcing::default()
+    };
+    let mut sealed =
+        FlowModel::new(&g, Boundaries::walls(&g), WATER, params(Formulation::A)).unwrap();
+    match sealed.step(1e-3, &forcing) {
+        Err(sluice_vof::FlowError::VolumeSource { relative, .. }) => {
+            // 1 % of the particles' volume, to round-off.
+            assert!(
+                (relative - 0.01 / 0.99).abs() < 1e-12,
+                "relative {relative}"
+            );
+        }
+        other => panic!("expected a volume-source refusal, got {other:?}"),
+    }
+    // Conserving its volume, the same void fraction passes.
+    let kept = Forcing {
+        void_fraction: Some(VoidFraction {
+            old: &old,
+            new: &old,
+        }),
+        ..Forcing::default()
+    };
+    sealed.step(1e-3, &kept).unwrap();
+}

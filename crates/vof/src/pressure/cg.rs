@@ -254,6 +254,7 @@ impl PcgSolver {
                 residual: info.rel_residual,
                 initial_residual,
                 seconds: start.elapsed().as_secs_f64(),
+                incompatibility: 0.0,
             }),
             Err(CgError::NoConvergence { rel_residual, .. }) => Err(SolveError::NoConvergence {
                 iterations: self.params.max_iters,
@@ -297,6 +298,7 @@ impl PressureSolver for PcgSolver {
     fn solve(&mut self, rhs: &CellField, p: &mut CellField) -> Result<SolveInfo, SolveError> {
         rhs.check_same_grid(self.op.grid())?;
         p.check_same_grid(self.op.grid())?;
+        let mut incompatibility = 0.0;
         {
             let b = column_mut(self.b.as_mut());
             let x = column_mut(self.x.as_mut());
@@ -312,11 +314,15 @@ impl PressureSolver for PcgSolver {
                 c += 1;
             });
             if self.op.is_closed() {
-                let mean = b.iter().sum::<f64>() / b.len() as f64;
+                let sum = b.iter().sum::<f64>();
+                let size = b.iter().map(|v| v.abs()).sum::<f64>();
+                incompatibility = if size > 0.0 { sum.abs() / size } else { 0.0 };
+                let mean = sum / b.len() as f64;
                 b.iter_mut().for_each(|v| *v -= mean);
             }
         }
-        let info = self.run()?;
+        let mut info = self.run()?;
+        info.incompatibility = incompatibility;
         let x = column_mut(self.x.as_mut());
         if self.op.is_closed() {
             let mean = x.iter().sum::<f64>() / x.len() as f64;

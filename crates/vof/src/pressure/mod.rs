@@ -97,6 +97,12 @@ pub struct SolveInfo {
     /// Wall time of the solve (s): for the benchmarks' share of time in the pressure
     /// equation, never for a decision of the solver.
     pub seconds: f64,
+    /// In a closed domain, the share of the right-hand side removed as its mean,
+    /// `|Σ b| / Σ |b|`: round-off when no volume source acts, up to O(1) when the
+    /// right-hand side itself is round-off (a fluid at rest); 0 with an open boundary.
+    /// [`crate::FlowModel`] refuses the source this would hide, a void fraction whose
+    /// volume changes in a sealed domain ([`crate::MAX_VOLUME_SOURCE`]).
+    pub incompatibility: f64,
 }
 
 /// A method for the pressure equation `∇·(β∇p) = f`.
