@@ -1,11 +1,12 @@
-//! Checkpoints: a run's state as named records (unsigned integers, reals and arrays of
-//! reals) in one binary file, so that a run can restart from it and continue bit for
-//! bit.
+//! Checkpoints: a run's state as named records (unsigned integers, reals, arrays of
+//! reals and arrays of unsigned integers) in one binary file, so that a run can restart
+//! from it and continue bit for bit.
 //!
-//! The file is little-endian: the magic line `sluice checkpoint 1\n`, the record count
-//! (u64), then each record as a kind byte (0 integer, 1 real, 2 real array), the name
-//! (u32 length and UTF-8 bytes) and the value (8 bytes, or a u64 count and 8 bytes per
-//! entry), and last an FNV-1a 64-bit checksum of every byte before it. It is written
+//! The file is little-endian: the magic line `sluice checkpoint 2\n`, the record count
+//! (u64), then each record as a kind byte (0 integer, 1 real, 2 real array, 3 integer
+//! array), the name (u32 length and UTF-8 bytes) and the value (8 bytes, or a u64 count
+//! and 8 bytes per entry), and last an FNV-1a 64-bit checksum of every byte before it.
+//! Files of version 1 (`sluice checkpoint 1\n`, kinds 0–2 only) are read as well. It is written
 //! to a temporary file and renamed ([`crate::output::write_atomic`]), so a run that
 //! fails while writing, or fails later, leaves the last good checkpoint intact; a torn
 //! or foreign file is refused on reading with the reason.
@@ -33,7 +34,10 @@ use sluice_mesh::{Field, Location};
 
 use crate::output::{OutputError, write_atomic};
 
-const MAGIC: &[u8] = b"sluice checkpoint 1\n";
+const MAGIC: &[u8] = b"sluice checkpoint 2\n";
+
+/// The magic line of version 1, which had no integer arrays; still read.
+const MAGIC_V1: &[u8] = b"sluice checkpoint 1\n";
 
 /// One value of a checkpoint.
 #[derive(Clone, Debug, PartialEq)]
@@ -41,6 +45,7 @@ enum Record {
     Integer(u64),
     Real(f64),
     Array(Vec<f64>),
+    Integers(Vec<u64>),
 }
 
 /// Why a checkpoint could not be read or used.
@@ -87,6 +92,11 @@ impl Checkpoint {
     /// Sets the array record `name`.
     pub fn set_array(&mut self, name: &str, values: Vec<f64>) {
         self.records.insert(name.into(), Record::Array(values));
+    }
+
+    /// Sets the integer-array record `name`.
+    pub fn set_integers(&mut self, name: &str, values: Vec<u64>) {
+        self.records.insert(name.into(), Record::Integers(values));
     }
 
     /// Sets the array record `name` to the interior samples of `field` (in
@@ -137,6 +147,54 @@ impl Checkpoint {
         }
     }
 
+    /// The integer-array record `name`, of any length.
+    pub fn integers(&self, name: &str) -> Result<&[u64], CheckpointError> {
+        match self.get(name)? {
+            Record::Integers(v) => Ok(v),
+            _ => Err(CheckpointError::Record(format!(
+                "'{name}' is not an integer-array record"
+            ))),
+        }
+    }
+
+    /// Whether the checkpoint holds a record `name`.
+    pub fn has(&self, name: &str) -> bool {
+        self.records.contains_key(name)
+    }
+
+    /// The array records whose names start with `prefix`, each with its name less the
+    /// prefix, in name order.
+    pub fn arrays_under<'a>(
+        &'a self,
+        prefix: &'a str,
+    ) -> impl Iterator<Item = (&'a str, &'a [f64])> {
+        self.under(prefix).filter_map(|(n, r)| match r {
+            Record::Array(v) => Some((n, v.as_slice())),
+            _ => None,
+        })
+    }
+
+    /// The integer-array records whose names start with `prefix`, each with its name
+    /// less the prefix, in name order.
+    pub fn integer_arrays_under<'a>(
+        &'a self,
+        prefix: &'a str,
+    ) -> impl Iterator<Item = (&'a str, &'a [u64])> {
+        self.under(prefix).filter_map(|(n, r)| match r {
+            Record::Integers(v) => Some((n, v.as_slice())),
+            _ => None,
+        })
+    }
+
+    fn under<'a>(&'a self, prefix: &'a str) -> impl Iterator<Item = (&'a str, &'a Record)> {
+        self.records
+            .range::<str, _>((
+                std::ops::Bound::Included(prefix),
+                std::ops::Bound::Unbounded,
+            ))
+            .map_while(move |(n, r)| n.strip_prefix(prefix).map(|rest| (rest, r)))
+    }
+
     /// Sets the interior samples of `field` from the array record `name` (in
     /// [`Field::for_each_interior`] order); ghosts are left for the caller to fill.
     pub fn field_into<L: Location>(
@@ -161,6 +219,7 @@ impl Checkpoint {
                 Record::Integer(_) => 0,
                 Record::Real(_) => 1,
                 Record::Array(_) => 2,
+                Record::Integers(_) => 3,
             };
             b.push(kind);
             b.extend((name.len() as u32).to_le_bytes());
@@ -169,6 +228,12 @@ impl Checkpoint {
                 Record::Integer(v) => b.extend(v.to_le_bytes()),
                 Record::Real(v) => b.extend(v.to_le_bytes()),
                 Record::Array(v) => {
+                    b.extend((v.len() as u64).to_le_bytes());
+                    for x in v {
+                        b.extend(x.to_le_bytes());
+                    }
+                }
+                Record::Integers(v) => {
                     b.extend((v.len() as u64).to_le_bytes());
                     for x in v {
                         b.extend(x.to_le_bytes());
@@ -222,8 +287,11 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
-    if !bytes.starts_with(MAGIC) {
-        return Err("not a sluice checkpoint (its first line is not 'sluice checkpoint 1')".into());
+    let v1 = bytes.starts_with(MAGIC_V1);
+    if !(bytes.starts_with(MAGIC) || v1) {
+        return Err(
+            "not a sluice checkpoint (its first line is not 'sluice checkpoint 2' or 1)".into(),
+        );
     }
     if bytes.len() < MAGIC.len() + 16 {
         return Err(format!("{} bytes: too short (torn file?)", bytes.len()));
@@ -253,14 +321,15 @@ fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
         let record = match kind {
             0 => Record::Integer(u64_of(take(8)?)),
             1 => Record::Real(f64::from_bits(u64_of(take(8)?))),
-            2 => {
+            2 | 3 if !(kind == 3 && v1) => {
                 let n = u64_of(take(8)?) as usize;
                 let raw = take(n.checked_mul(8).ok_or("array too long")?)?;
-                Record::Array(
-                    raw.chunks_exact(8)
-                        .map(|x| f64::from_bits(u64_of(x)))
-                        .collect(),
-                )
+                let words = raw.chunks_exact(8).map(u64_of);
+                if kind == 2 {
+                    Record::Array(words.map(f64::from_bits).collect())
+                } else {
+                    Record::Integers(words.collect())
+                }
             }
             k => return Err(format!("record '{name}' has unknown kind {k}")),
         };
@@ -283,7 +352,18 @@ mod tests {
         c.set_real("nan", f64::NAN);
         c.set_array("a", vec![1.5, f64::MIN_POSITIVE, -2.0e300]);
         c.set_array("empty", Vec::new());
+        c.set_integers("world.id", vec![7, u64::MAX, 0]);
+        c.set_array("world.x", vec![0.5]);
         c
+    }
+
+    /// `bytes` with the magic line of version 1 and the checksum made again.
+    fn as_version_1(bytes: &[u8]) -> Vec<u8> {
+        let mut b = MAGIC_V1.to_vec();
+        b.extend(&bytes[MAGIC.len()..bytes.len() - 8]);
+        let sum = fnv1a(&b);
+        b.extend(sum.to_le_bytes());
+        b
     }
 
     #[test]
@@ -298,6 +378,24 @@ mod tests {
             &[1.5, f64::MIN_POSITIVE, -2.0e300]
         );
         assert_eq!(back.array("empty", 0).unwrap(), &[] as &[f64]);
+        assert_eq!(back.integers("world.id").unwrap(), &[7, u64::MAX, 0]);
+        let reals: Vec<_> = back.arrays_under("world.").collect();
+        assert_eq!(reals, [("x", &[0.5][..])]);
+        let ints: Vec<_> = back.integer_arrays_under("world.").collect();
+        assert_eq!(ints, [("id", &[7, u64::MAX, 0][..])]);
+        assert!(back.has("time") && !back.has("world"));
+    }
+
+    #[test]
+    fn version_1_files_are_read_without_integer_arrays() {
+        let mut c = sample();
+        c.records.retain(|_, r| !matches!(r, Record::Integers(_)));
+        let back = decode(&as_version_1(&c.encode())).unwrap();
+        // Compared as bytes: the NaN record is not equal to itself.
+        assert_eq!(back.encode(), c.encode());
+        // An integer array is not a record of version 1.
+        let e = decode(&as_version_1(&sample().encode())).unwrap_err();
+        assert!(e.contains("unknown kind 3"), "{e}");
     }
 
     #[test]

@@ -122,6 +122,12 @@ pub struct Coupling {
     /// Lower bound ε_min of the void fraction, equation (6). Default
     /// [`DEFAULT_MIN_VOID_FRACTION`].
     pub min_void_fraction: f64,
+    /// Wet collisions: each particle contact takes the restitution
+    /// e_dry exp(−35/St) of its impact Stokes number St = (ρ_p + ½ρ_f) U d/(9μ), with no
+    /// rebound below St = 10 (Legendre et al. 2006, Chem. Eng. Sci. 61:3543), from the
+    /// fluid around each particle. Needs a contact law with a dashpot. Default `false`
+    /// (the dry restitution of the materials).
+    pub wet_collisions: bool,
 }
 
 impl Default for Coupling {
@@ -135,6 +141,7 @@ impl Default for Coupling {
             capillary: None,
             void_fraction: VoidFractionMethod::default(),
             min_void_fraction: DEFAULT_MIN_VOID_FRACTION,
+            wet_collisions: false,
         }
     }
 }
@@ -159,5 +166,24 @@ impl Coupling {
                 format!("{bandwidth} is not allowed; expected a positive length in m (2–3 particle diameters)"),
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scene::parse_scene;
+
+    const BOX: &str = "domain: (size: (1.0, 1.0, 1.0), cells: (4, 4, 4)), end_time: 1.0";
+
+    #[test]
+    fn wet_collisions_is_off_by_default_and_read_as_a_bool() {
+        let plain = parse_scene(&format!("({BOX})"), "a").unwrap();
+        assert!(!plain.coupling.wet_collisions);
+        let on = parse_scene(&format!("({BOX}, coupling: (wet_collisions: true))"), "b").unwrap();
+        assert!(on.coupling.wet_collisions);
+        let err = parse_scene(&format!("({BOX}, coupling: (wet_collisions: 3))"), "c")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("wet_collisions"), "{err}");
     }
 }

@@ -87,11 +87,11 @@ pub struct Output {
     /// Whether particle files are written. Default `true`.
     #[serde(default = "yes")]
     pub particles: bool,
-    /// Simulated time between checkpoints (s). Default: none. A fluid run writes
-    /// `DIRECTORY/checkpoint/flow.ckpt` ([`crate::checkpoint`]) at the first output time
-    /// at or after each multiple of it, and at the end, replacing the previous one
-    /// atomically; `sluice run SCENE --restart` continues from it bit for bit. Runs with
-    /// particles refuse the key.
+    /// Simulated time between checkpoints (s). Default: none. Every run (particles, one
+    /// fluid or two, or both coupled) writes `DIRECTORY/checkpoint/flow.ckpt`
+    /// ([`crate::checkpoint`]) at the first output time at or after each multiple of it,
+    /// and at the end, replacing the previous one atomically; `sluice run SCENE
+    /// --restart` continues from it bit for bit.
     #[serde(default)]
     pub checkpoint_interval: Option<f64>,
     /// Whether VTK arrays are zlib-compressed. Default `true`.
