@@ -25,7 +25,7 @@ use sluice_dem::World;
 use sluice_mesh::CellField;
 use sluice_vof::{DtLimit, FlowModel, Forcing};
 
-use crate::CouplingError;
+use crate::{CouplerState, CouplingError};
 
 /// What the coupler reads from the fluid after a step.
 #[derive(Clone, Copy, Debug)]
@@ -85,6 +85,22 @@ pub trait Coupler: Send + std::fmt::Debug {
     /// not yet been given back: it enters the next fluid step's source, so the fluid's
     /// momentum plus the particles' plus this is conserved to round-off.
     fn pending_momentum(&self) -> [f64; 3];
+
+    /// What the coupling carries from this step to the next ([`CouplerState`]: the
+    /// void fraction, the momentum still owed to the fluid, the last fluid velocity and
+    /// the last step's report), for a checkpoint. A coupling without such state returns
+    /// the default.
+    fn state(&self) -> CouplerState {
+        CouplerState::default()
+    }
+
+    /// Continues from `state`, saved by [`Coupler::state`] from a coupler built the same
+    /// way for the same grid, so that the next steps are those the saved run took, bit
+    /// for bit. Errors on a field of another grid; a coupling without state ignores it.
+    fn restore(&mut self, state: &CouplerState) -> Result<(), CouplingError> {
+        let _ = state;
+        Ok(())
+    }
 }
 
 /// No coupling: the fluid and the particles ignore each other (a DEM in vacuum beside a

@@ -24,6 +24,7 @@ pub mod drag;
 mod error;
 pub mod faces;
 mod momentum;
+mod state;
 mod step;
 mod unresolved;
 pub mod void_fraction;
@@ -31,5 +32,8 @@ pub mod void_fraction;
 pub use coupler::{Coupler, FluidView, NoCoupling};
 pub use error::CouplingError;
 pub use momentum::total_momentum;
+pub use state::CouplerState;
 pub use step::{StepError, step_flow, step_two_phase};
-pub use unresolved::{CouplingInfo, CouplingParams, Direction, Forces, UnresolvedCoupler};
+pub use unresolved::{
+    CouplingInfo, CouplingParams, Direction, DragTreatment, Forces, UnresolvedCoupler,
+};

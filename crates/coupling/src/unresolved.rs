@@ -32,6 +32,28 @@
 //! [`Coupler::pending_momentum`] add up to a constant to round-off (Newton's third law
 //! through one linear map and its transpose, see [`crate::faces`]).
 //!
+//! # Drag treatment
+//!
+//! [`DragTreatment::SemiImplicit`] (above, the default) is stable for any step. With
+//! [`DragTreatment::Explicit`] the drag `F_p = c_p (u_f^n − v_p^n)` is evaluated once,
+//! in [`Coupler::to_fluid`] from the fields at the start of the step, held as a constant
+//! external force over the DEM sub-steps (drag coefficient 0 in the DEM's fluid terms),
+//! and its reaction `−spread(F_p)/V` enters the fluid step as an explicit source (K = 0
+//! on the faces). The particles then receive exactly `Δt F_p` and the fluid exactly
+//! minus it, so the owed-momentum ledger stays at round-off. It is the classic explicit
+//! coupling: for a particle of effective mass `m_eff = m + m_a` relaxing towards a fluid
+//! velocity `u`, one step is forward Euler on `m_eff dv/dt = c (u − v)`,
+//!
+//! `v^{n+1} − u = (1 − Δt/τ_p)(v^n − u)`,   `τ_p = m_eff/c`,
+//!
+//! first-order accurate (the error after relaxing is `O(Δt/τ_p)` of the slip) and
+//! unstable once `|1 − Δt/τ_p| > 1`, i.e. for `Δt > 2τ_p`. The fluid side is forward
+//! Euler too, `ρε du/dt = −K (u − v)`, stable only for `Δt < 2ρε/K`: the fluid's drag
+//! relaxation time, which [`Coupler::max_dt`] reports (from the coefficients spread,
+//! as for the semi-implicit treatment). The particles' bound `2τ_p` is not in
+//! [`Coupler::max_dt`]: the explicit treatment is the reference against which the
+//! semi-implicit one is judged (`cargo xtask validate --case coupling/stability`).
+//!
 //! # Time levels
 //!
 //! `to_fluid` builds `ε^{n+1}` from the particles where the last DEM sub-steps left them
@@ -39,15 +61,15 @@
 //! is then followed by the DEM step over the same interval (the positions lag the fluid
 //! by one step, as in CFDEMcoupling).
 
-use sluice_dem::{Vec3, World};
+use sluice_dem::{Vec3, WetCollisions, World};
 use sluice_mesh::{CellField, Grid, StaggeredVector, face_gradient};
 use sluice_vof::{DtLimit, Forcing, Formulation, VoidFraction};
 
-use crate::CouplingError;
 use crate::coupler::{Coupler, FluidView};
 use crate::drag::{DragInput, DragLaw};
 use crate::faces::{FaceMap, face_total};
 use crate::void_fraction::{ParticleExchange, VoidFractionInfo, VoidFractionMethod};
+use crate::{CouplerState, CouplingError};
 
 /// Which way the coupling acts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,6 +79,19 @@ pub enum Direction {
     OneWay,
     /// Both act on each other: the paper's model.
     TwoWay,
+}
+
+/// How the drag between fluid and particles is advanced in time (module docs, "Drag
+/// treatment").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DragTreatment {
+    /// Implicit in each DEM half kick and on the fluid's momentum diagonal (K): stable
+    /// for any step.
+    #[default]
+    SemiImplicit,
+    /// The drag `c_p (u_f^n − v_p^n)` of the start of the step held constant on both
+    /// sides: forward Euler, unstable for `Δt > 2 m_eff/c_p`.
+    Explicit,
 }
 
 /// The fluid forces a coupling applies besides the drag (module docs).
@@ -95,6 +130,13 @@ pub struct CouplingParams {
     pub forces: Forces,
     /// One-way or two-way.
     pub direction: Direction,
+    /// Semi-implicit (default) or explicit drag (module docs, "Drag treatment").
+    pub drag_treatment: DragTreatment,
+    /// The wet-collision model of the DEM contacts (Legendre et al. 2006,
+    /// [`sluice_dem::contact::wet`]), `None` off: each contact's restitution becomes
+    /// e_dry exp(−β/St) of its impact Stokes number, with the viscosity and density of
+    /// the fluid gathered at each particle every step.
+    pub wet_collisions: Option<WetCollisions>,
 }
 
 /// What the last coupled step did, for a run's diagnostics.
@@ -143,6 +185,9 @@ pub struct UnresolvedCoupler {
     mu_at: Vec<f64>,
     eps_at: Vec<f64>,
     coefficient: Vec<f64>,
+    /// The explicit drag force `c_p (u_f^n − v_p^n)` of each particle (map order) from
+    /// `to_fluid`, with [`DragTreatment::Explicit`].
+    explicit_drag: Vec<Vec3>,
     info: CouplingInfo,
 }
 
@@ -179,6 +224,15 @@ impl UnresolvedCoupler {
                 expected: "a finite coefficient in m²/s²",
             });
         }
+        if let Some(wet) = &params.wet_collisions
+            && let Err(sluice_dem::DemError::InvalidParameter { name, value, .. }) = wet.validate()
+        {
+            return Err(CouplingError::InvalidParameter {
+                name,
+                value,
+                expected: "a finite value ≥ 0 (wet_collisions: β = 35, St_c = 10, C_M = ½)",
+            });
+        }
         let grid = fluid.flow.grid().clone();
         let faces = FaceMap::new(&grid, fluid.flow.boundaries());
         let cell = || CellField::filled(&grid, 1.0);
@@ -206,6 +260,7 @@ impl UnresolvedCoupler {
             mu_at: Vec::new(),
             eps_at: Vec::new(),
             coefficient: Vec::new(),
+            explicit_drag: Vec::new(),
             info: CouplingInfo::default(),
             faces,
         })
@@ -268,6 +323,20 @@ impl UnresolvedCoupler {
         Ok(())
     }
 
+    /// The explicit drag forces `c_p (u_f − v_p)` into `self.explicit_drag`, from the
+    /// coefficients of [`Self::drag_coefficients`] and the fluid velocity in
+    /// `self.gather`.
+    fn explicit_drag_forces(&mut self, world: &World) {
+        let p = world.particles();
+        let n = self.len();
+        self.explicit_drag.resize(n, Vec3::zeros());
+        for k in 0..n {
+            let idx = p.index_of(self.ids[k]).expect("mapped particle exists");
+            let u = Vec3::new(self.gather[0][k], self.gather[1][k], self.gather[2][k]);
+            self.explicit_drag[k] = self.coefficient[k] * (u - p.velocities()[idx]);
+        }
+    }
+
     /// Drag coefficients `c_p` at the current slips (`self.gather` holds `u_f`).
     fn drag_coefficients(&mut self, world: &World, formulation: Formulation) {
         let p = world.particles();
@@ -327,6 +396,10 @@ impl Coupler for UnresolvedCoupler {
         Self::gather_cells(&mut self.map, &self.eps[1], &mut self.eps_at)?;
         self.gather_faces(fluid.flow.velocity())?;
         self.drag_coefficients(world, fluid.flow.params().formulation);
+        let explicit = self.params.drag_treatment == DragTreatment::Explicit;
+        if explicit {
+            self.explicit_drag_forces(world);
+        }
         if self.params.direction == Direction::OneWay {
             return Ok(());
         }
@@ -334,17 +407,26 @@ impl Coupler for UnresolvedCoupler {
         let values: Vec<f64> = self.coefficient.iter().map(|c| c / v).collect();
         self.map.spread(&values, &mut self.scalar)?;
         self.faces.scalar_to_faces(&self.scalar, &mut self.implicit);
-        let momentum: Vec<Vec3> = self
-            .ids
-            .iter()
-            .zip(&self.coefficient)
-            .map(|(id, c)| *c * p.velocities()[p.index_of(*id).expect("mapped")])
-            .collect();
+        // Semi-implicit: the source c_p v_p beside K; explicit: the whole reaction
+        // −F_p = c_p (v_p − u_f) as a source, and no K.
+        let momentum: Vec<Vec3> = if explicit {
+            self.implicit.x.fill(0.0);
+            self.implicit.y.fill(0.0);
+            self.implicit.z.fill(0.0);
+            self.explicit_drag.iter().map(|f| -*f).collect()
+        } else {
+            self.ids
+                .iter()
+                .zip(&self.coefficient)
+                .map(|(id, c)| *c * p.velocities()[p.index_of(*id).expect("mapped")])
+                .collect()
+        };
         self.spread_vectors(|k| momentum[k])?;
         self.faces.to_faces(&self.cells, &mut self.source);
         // The impulse still owed to the fluid from the previous step joins the source.
         add_scaled(&mut self.source, &self.owed, 1.0 / dt);
-        // K/(ρε) on the faces: the fluid's drag relaxation rate.
+        // K/(ρε) on the faces: the fluid's drag relaxation rate (of the coefficients
+        // spread, also when the explicit treatment leaves K off the diagonal).
         let rho = fluid.flow.density();
         let eps = &self.eps[1];
         let k = &self.scalar;
@@ -442,10 +524,12 @@ impl Coupler for UnresolvedCoupler {
         let masses: Vec<f64> = index.iter().map(|&i| particles.masses()[i]).collect();
         {
             let terms = world.fluid_terms_mut();
+            let explicit = self.params.drag_treatment == DragTreatment::Explicit;
             for (k, &idx) in index.iter().enumerate() {
                 let vp = self.volume[k];
                 let rho = self.rho_at[k];
-                terms.drag[idx] = self.coefficient[k];
+                // The explicit drag is an external force below, not a DEM coefficient.
+                terms.drag[idx] = if explicit { 0.0 } else { self.coefficient[k] };
                 terms.fluid_velocity[idx] =
                     Vec3::new(self.gather[0][k], self.gather[1][k], self.gather[2][k]);
                 let ma = self.params.forces.added_mass.map_or(0.0, |_| rho * vp);
@@ -454,6 +538,9 @@ impl Coupler for UnresolvedCoupler {
                 self.added[k] = terms.added_mass[idx];
             }
         }
+        if let Some(wet) = self.params.wet_collisions {
+            set_wet_fluid(world, wet, &index, &self.mu_at, &self.rho_at)?;
+        }
         let ext = world.external_forces_mut();
         for (k, &idx) in index.iter().enumerate() {
             let vp = self.volume[k];
@@ -461,6 +548,11 @@ impl Coupler for UnresolvedCoupler {
             let mut reacting = rho * vp * accel[k];
             if let Some(c) = self.params.forces.capillary {
                 reacting += c * masses[k] * grad_gamma[k];
+            }
+            if let Some(drag) = self.explicit_drag.get(k)
+                && self.params.drag_treatment == DragTreatment::Explicit
+            {
+                reacting += *drag;
             }
             let mut f = reacting;
             if self.params.forces.pressure_gradient {
@@ -535,6 +627,81 @@ impl Coupler for UnresolvedCoupler {
     fn floor_moved_volume(&self) -> f64 {
         self.info.void_fraction.moved_volume
     }
+
+    fn state(&self) -> CouplerState {
+        CouplerState {
+            void_fraction: (!self.first).then(|| self.eps[1].clone()),
+            owed: Some(self.owed.clone()),
+            previous_velocity: self.previous_velocity.clone(),
+            info: self.info,
+        }
+    }
+
+    /// Restores ε (the interior; ε^n of the next step), the owed impulse, the last
+    /// fluid velocity and the last report. What `to_fluid` and `to_particles` rebuild
+    /// every step (the particle map, K, the source, the gathers) is not state.
+    fn restore(&mut self, state: &CouplerState) -> Result<(), CouplingError> {
+        let grid = self.grid().clone();
+        if let Some(e) = &state.void_fraction {
+            e.check_same_grid(&grid)?;
+        }
+        for v in [&state.owed, &state.previous_velocity]
+            .into_iter()
+            .flatten()
+        {
+            v.x.check_same_grid(&grid)?;
+            v.y.check_same_grid(&grid)?;
+            v.z.check_same_grid(&grid)?;
+        }
+        match &state.void_fraction {
+            Some(e) => {
+                self.eps[1].par_set_interior(|[i, j, k]| e.get(i, j, k));
+                self.first = false;
+            }
+            None => self.first = true,
+        }
+        match &state.owed {
+            Some(o) => copy_faces(&mut self.owed, o)?,
+            None => self.owed = StaggeredVector::zeros(&grid),
+        }
+        self.previous_velocity = state.previous_velocity.clone();
+        self.info = state.info;
+        Ok(())
+    }
+}
+
+/// `out = a` on every face (ghosts included).
+fn copy_faces(out: &mut StaggeredVector, a: &StaggeredVector) -> Result<(), CouplingError> {
+    out.x.copy_from(&a.x)?;
+    out.y.copy_from(&a.y)?;
+    out.z.copy_from(&a.z)?;
+    Ok(())
+}
+
+/// Switches the world's wet-collision model on (once) and gives each particle (storage
+/// index `index[k]`) the viscosity `mu[k]` and density `rho[k]` gathered at it.
+fn set_wet_fluid(
+    world: &mut World,
+    wet: WetCollisions,
+    index: &[usize],
+    mu: &[f64],
+    rho: &[f64],
+) -> Result<(), CouplingError> {
+    if world.wet_collisions() != Some(&wet) {
+        world
+            .set_wet_collisions(Some(wet))
+            .map_err(|_| CouplingError::InvalidParameter {
+                name: "wet_collisions",
+                value: wet.beta,
+                expected: "a contact law with a dashpot (damping tsuji or linear)",
+            })?;
+    }
+    let f = world.wet_fluid_mut();
+    for (k, &idx) in index.iter().enumerate() {
+        f.viscosity[idx] = mu[k];
+        f.density[idx] = rho[k];
+    }
+    Ok(())
 }
 
 /// `out += s · a` on every face.

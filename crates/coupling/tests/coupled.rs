@@ -42,6 +42,8 @@ fn params(drag: Box<dyn DragLaw>, direction: Direction) -> CouplingParams {
         min_void_fraction: 0.3,
         forces: Forces::default(),
         direction,
+        wet_collisions: None,
+        drag_treatment: sluice_coupling::DragTreatment::SemiImplicit,
     }
 }
 
