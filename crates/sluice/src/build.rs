@@ -214,15 +214,7 @@ pub fn impact_speed(
     let lo = grid.origin();
     let span = (0..3).map(|a| size[a] - lo[a]).fold(0.0, f64::max);
     let fall = (2.0 * g * span).sqrt();
-    let inlets = Side::ALL
-        .iter()
-        .map(|&s| boundaries.default_kind(s))
-        .chain(boundaries.patches().iter().map(|p| &p.kind))
-        .filter_map(|k| match k {
-            PatchKind::VelocityInlet { speed, .. } => Some(speed.max_abs()),
-            _ => None,
-        })
-        .fold(0.0, f64::max);
+    let inlets = fastest_inlet(boundaries);
     let norm = |v: &[f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     let particles = scene
         .particles
@@ -238,6 +230,19 @@ pub fn impact_speed(
         })
         .fold(0.0, f64::max);
     default.max(fall).max(inlets).max(particles)
+}
+
+/// The largest speed of any velocity inlet at any time (m/s), 0 without inlets.
+pub fn fastest_inlet(boundaries: &sluice_mesh::Boundaries) -> f64 {
+    Side::ALL
+        .iter()
+        .map(|&s| boundaries.default_kind(s))
+        .chain(boundaries.patches().iter().map(|p| &p.kind))
+        .filter_map(|k| match k {
+            PatchKind::VelocityInlet { speed, .. } => Some(speed.max_abs()),
+            _ => None,
+        })
+        .fold(0.0, f64::max)
 }
 
 /// The fluid formulation of a scene: the coupling's choice when it has particles and a
@@ -316,6 +321,8 @@ pub fn coupler(
             sluice_io::scene::Direction::TwoWay => Direction::TwoWay,
             sluice_io::scene::Direction::OneWay => Direction::OneWay,
         },
+        wet_collisions: on("wet collisions").then(sluice_dem::WetCollisions::legendre_2006),
+        drag_treatment: sluice_coupling::DragTreatment::SemiImplicit,
     };
     let model = fluid.model();
     let view = FluidView {

@@ -1,7 +1,26 @@
-//! Checkpoints of a fluid run: the state of [`sluice_vof::FlowState`] (γ, u, p,
-//! time, steps) with the time-step controller's last step and the initial liquid volume,
-//! in a [`sluice_io::checkpoint::Checkpoint`] at `OUTPUT/checkpoint/flow.ckpt`. A run
-//! restarted from it continues bit for bit.
+//! Checkpoints of a run, one [`sluice_io::checkpoint::Checkpoint`] at
+//! `OUTPUT/checkpoint/flow.ckpt` for every kind of run, from which a run restarted with
+//! [`crate::Simulation::restart`] continues bit for bit:
+//!
+//! - the run: the format, its kind (a fluid, particles, or both coupled), the output
+//!   time it was written at and the time-step controller's last step;
+//! - the fluid (a run with one): [`sluice_vof::FlowState`] (γ, u, p, time, steps), the
+//!   interface scheme and grid it was written for, the initial liquid volume, and for a
+//!   two-phase coupled run the potential of the transport flux's fit, the warm start of
+//!   its next solve ([`sluice_vof::TwoPhaseModel::flux_fit_potential`]);
+//! - the particles (a run with them, [`particles`]): the DEM world's
+//!   [`sluice_dem::world::WorldState`];
+//! - the coupling (a run with both, [`coupling`]): the coupler's
+//!   [`sluice_coupling::CouplerState`] — ε of the last step, the momentum still owed to
+//!   the fluid, the last fluid velocity, the last step's report.
+//!
+//! A restart refuses, with the record and the reason, a checkpoint of another format,
+//! another kind of run, another grid or interface scheme, or another particle set.
+//! Files of format 1 (fluid runs without particles, written before particles had
+//! checkpoints) are read as fluid runs.
+
+pub(crate) mod coupling;
+pub(crate) mod particles;
 
 use std::path::{Path, PathBuf};
 
@@ -9,22 +28,119 @@ use sluice_io::checkpoint::{Checkpoint, CheckpointError};
 use sluice_mesh::{CellField, FaceVelocity, Grid};
 use sluice_vof::FlowState;
 
-/// The checkpoint file of a run whose output goes to `output_dir`.
+/// The checkpoint file of a run whose output goes to `output_dir` (every kind of run).
 pub fn flow_checkpoint_path(output_dir: &Path) -> PathBuf {
     output_dir.join("checkpoint").join("flow.ckpt")
 }
 
-/// Format version of the flow records (bumped when they change meaning).
-const FORMAT: u64 = 1;
+/// Format version of the run records (raised when they change meaning): 1 held a fluid
+/// run without particles; 2 adds the run's kind and output time, the particles and the
+/// coupling.
+const FORMAT: u64 = 2;
 
-/// What a flow checkpoint holds beyond the model state.
+/// What a run is made of, as its checkpoint records it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum RunKind {
+    /// A fluid (one or two) without particles.
+    Fluid,
+    /// Particles without a fluid.
+    Particles,
+    /// Particles and a fluid, coupled.
+    Coupled,
+}
+
+/// The kinds by their code in the checkpoint, with their names for messages.
+const KINDS: [(RunKind, &str); 3] = [
+    (RunKind::Fluid, "a fluid run without particles"),
+    (RunKind::Particles, "a DEM run without a fluid"),
+    (RunKind::Coupled, "a run with particles and a fluid"),
+];
+
+impl RunKind {
+    /// The kind of a run with (or without) a fluid and particles.
+    pub(crate) fn of(fluid: bool, particles: bool) -> RunKind {
+        match (fluid, particles) {
+            (true, false) => RunKind::Fluid,
+            (false, _) => RunKind::Particles,
+            (true, true) => RunKind::Coupled,
+        }
+    }
+
+    fn code(self) -> u64 {
+        KINDS.iter().position(|k| k.0 == self).unwrap_or(0) as u64
+    }
+
+    fn name(self) -> &'static str {
+        KINDS.iter().find(|k| k.0 == self).map_or("?", |k| k.1)
+    }
+
+    /// Whether the run has a fluid.
+    pub(crate) fn has_fluid(self) -> bool {
+        self != RunKind::Particles
+    }
+}
+
+/// What a checkpoint holds of the run itself.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct RunMeta {
+    /// What the run is made of.
+    pub kind: RunKind,
+    /// The output time the checkpoint was written at (s): the last output of the run
+    /// (a DEM-only run's clock stops within half a DEM step of it).
+    pub output_time: f64,
+    /// The controller's last step (s), the base of its growth bound.
+    pub previous_dt: Option<f64>,
+}
+
+/// Sets the run records of `meta` in `c`.
+pub(crate) fn set_run(c: &mut Checkpoint, meta: RunMeta) {
+    c.set_integer("format", FORMAT);
+    c.set_integer("run.kind", meta.kind.code());
+    c.set_real("run.output_time", meta.output_time);
+    c.set_real("control.previous_dt", meta.previous_dt.unwrap_or(f64::NAN));
+}
+
+/// The run records of `c`, checked against the scene's `kind` of run; errors name the
+/// format or the mismatch.
+pub(crate) fn read_run(c: &Checkpoint, kind: RunKind) -> Result<RunMeta, CheckpointError> {
+    let bad = |m: String| Err(CheckpointError::Record(m));
+    let format = c.integer("format")?;
+    let (written, output_time) = match format {
+        1 => (RunKind::Fluid, c.real("time")?),
+        FORMAT => {
+            let code = c.integer("run.kind")?;
+            let Some(&(k, _)) = KINDS.get(code as usize) else {
+                return bad(format!("run.kind {code} is not a kind of run"));
+            };
+            (k, c.real("run.output_time")?)
+        }
+        _ => {
+            return bad(format!(
+                "format {format}; this sluice reads checkpoints of format 1 and {FORMAT}"
+            ));
+        }
+    };
+    if written != kind {
+        return bad(format!(
+            "written by {}; the scene is {} (fluids, particles)",
+            written.name(),
+            kind.name()
+        ));
+    }
+    let previous = c.real("control.previous_dt")?;
+    Ok(RunMeta {
+        kind,
+        output_time,
+        previous_dt: previous.is_finite().then_some(previous),
+    })
+}
+
+/// What a checkpoint holds of the fluid beyond the model state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct FlowMeta {
     /// The interface scheme's name (`"algebraic"`, `"geometric"`, or
     /// [`crate::SINGLE_PHASE`] for one fluid), checked on restart.
     pub scheme: &'static str,
-    /// The controller's last step (s), the base of its growth bound.
-    pub previous_dt: Option<f64>,
     /// The liquid volume at t = 0 (m³), for the drift report.
     pub volume0: f64,
 }
@@ -40,10 +156,11 @@ fn scheme_code(name: &str) -> u64 {
         .map_or(99, |p| p as u64)
 }
 
-/// The checkpoint of `state` and `meta`.
-pub(crate) fn flow_checkpoint(state: &FlowState, meta: RunMeta) -> Checkpoint {
-    let mut c = Checkpoint::new();
-    c.set_integer("format", FORMAT);
+/// The name of the flux fit's potential ψ of a two-phase coupled run.
+pub(crate) const FLUX_FIT_POTENTIAL: &str = "fluid.flux_fit_potential";
+
+/// Sets the fluid records of `state` and `meta` in `c`.
+pub(crate) fn set_flow(c: &mut Checkpoint, state: &FlowState, meta: FlowMeta) {
     c.set_integer("interface", scheme_code(meta.scheme));
     let cells = state.liquid_fraction.grid().cells();
     for (axis, n) in ["x", "y", "z"].iter().zip(cells) {
@@ -51,30 +168,22 @@ pub(crate) fn flow_checkpoint(state: &FlowState, meta: RunMeta) -> Checkpoint {
     }
     c.set_real("time", state.time);
     c.set_integer("steps", state.steps);
-    c.set_real("control.previous_dt", meta.previous_dt.unwrap_or(f64::NAN));
     c.set_real("liquid_volume0", meta.volume0);
     c.set_field("liquid_fraction", &state.liquid_fraction);
     c.set_field("velocity.x", &state.velocity.x);
     c.set_field("velocity.y", &state.velocity.y);
     c.set_field("velocity.z", &state.velocity.z);
     c.set_field("pressure", &state.pressure);
-    c
 }
 
-/// The state and meta data of checkpoint `c` for a run on `grid` with the interface
-/// scheme `scheme`; errors name the record or the mismatch.
-pub(crate) fn read_flow_checkpoint(
+/// The fluid state and meta data of checkpoint `c` for a run on `grid` with the
+/// interface scheme `scheme`; errors name the record or the mismatch.
+pub(crate) fn read_flow(
     c: &Checkpoint,
     grid: &Grid,
     scheme: &'static str,
-) -> Result<(FlowState, RunMeta), CheckpointError> {
+) -> Result<(FlowState, FlowMeta), CheckpointError> {
     let bad = |m: String| Err(CheckpointError::Record(m));
-    let format = c.integer("format")?;
-    if format != FORMAT {
-        return bad(format!(
-            "format {format}; this sluice reads flow checkpoints of format {FORMAT}"
-        ));
-    }
     let cells = ["x", "y", "z"]
         .map(|a| c.integer(&format!("cells.{a}")).map(|n| n as usize))
         .into_iter()
@@ -100,7 +209,6 @@ pub(crate) fn read_flow_checkpoint(
     c.field_into("velocity.z", &mut velocity.z)?;
     let mut pressure = CellField::zeros(grid);
     c.field_into("pressure", &mut pressure)?;
-    let previous = c.real("control.previous_dt")?;
     let state = FlowState {
         time: c.real("time")?,
         steps: c.integer("steps")?,
@@ -108,10 +216,39 @@ pub(crate) fn read_flow_checkpoint(
         velocity,
         pressure,
     };
-    let meta = RunMeta {
+    let meta = FlowMeta {
         scheme,
-        previous_dt: previous.is_finite().then_some(previous),
         volume0: c.real("liquid_volume0")?,
     };
     Ok((state, meta))
+}
+
+/// The checkpoint a run restarts from, handed to each part to restore itself.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Restore<'a> {
+    /// The checkpoint.
+    pub checkpoint: &'a Checkpoint,
+    /// Its file, for messages.
+    pub path: &'a Path,
+    /// The run's time at the checkpoint (s): output written after it is dropped, to be
+    /// written again.
+    pub keep_until: f64,
+}
+
+impl Restore<'_> {
+    /// The error of a checkpoint that cannot be used, with its path.
+    pub(crate) fn failed(&self, source: CheckpointError) -> crate::RunError {
+        crate::RunError::Checkpoint {
+            path: self.path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// The error of a well-formed checkpoint whose state a model refuses (γ outside
+    /// [0, 1], a non-finite velocity): the checkpoint is at fault, not the scene.
+    pub(crate) fn refused(&self, what: impl std::fmt::Display) -> crate::RunError {
+        self.failed(CheckpointError::Record(format!(
+            "the state it holds is refused: {what}"
+        )))
+    }
 }

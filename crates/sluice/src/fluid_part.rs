@@ -11,11 +11,11 @@
 //! `pressure-residuals.csv` beside the output. Files already written stay intact.
 
 use crate::RunError;
-use crate::checkpoint::{RunMeta, flow_checkpoint, flow_checkpoint_path, read_flow_checkpoint};
+use crate::checkpoint::{FLUX_FIT_POTENTIAL, FlowMeta, Restore, read_flow, set_flow};
 use crate::fluid_solver::{FluidSolver, StepSummary};
 use crate::simulation::fresh_csv;
 use sluice_io::Scene;
-use sluice_io::checkpoint::{Checkpoint, CheckpointError};
+use sluice_io::checkpoint::Checkpoint;
 use sluice_io::output::{CsvSeries, FieldData, VtkSeries};
 use sluice_io::scene::{Curvature, FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
 use sluice_mesh::{Axis, CellField, Grid, Vec3};
@@ -58,8 +58,6 @@ pub struct FluidPart {
     fields_out: VtkSeries,
     probes: Option<(CsvSeries, Vec<[usize; 3]>)>,
     volume0: Option<f64>,
-    /// The controller's last step recorded in the checkpoint restored, if any.
-    resumed_dt: Option<Option<f64>>,
 }
 
 /// The name of what set the step `dt`: the limit equal to it, else `"max_dt"` or the
@@ -104,13 +102,13 @@ fn fluid(f: &sluice_io::scene::Fluid) -> Fluid {
 
 impl FluidPart {
     /// The fluid of `scene` (from the file `origin`, for messages), restored from the
-    /// checkpoint in `output_dir` when `restart`; the scene's formulation of the
-    /// volume-averaged momentum equation is `formulation`.
+    /// checkpoint `restore` if given; the scene's formulation of the volume-averaged
+    /// momentum equation is `formulation`.
     pub(crate) fn build(
         scene: &Scene,
         origin: &str,
         output_dir: &Path,
-        restart: bool,
+        restore: Option<Restore<'_>>,
         formulation: Formulation,
     ) -> Result<FluidPart, RunError> {
         let numerics = &scene.numerics;
@@ -154,7 +152,7 @@ impl FluidPart {
                     flow: Box::new(flow),
                     liquid,
                 };
-                return FluidPart::assemble(scene, grid, model, origin, output_dir, restart);
+                return FluidPart::assemble(scene, grid, model, origin, output_dir, restore);
             }
             (None, None) => {
                 return Err(RunError::Unsupported(format!(
@@ -226,7 +224,7 @@ impl FluidPart {
             FluidSolver::TwoPhase(Box::new(model)),
             origin,
             output_dir,
-            restart,
+            restore,
         )
     }
 
@@ -237,35 +235,28 @@ impl FluidPart {
         mut model: FluidSolver,
         origin: &str,
         output_dir: &Path,
-        restart: bool,
+        restore: Option<Restore<'_>>,
     ) -> Result<FluidPart, RunError> {
         let mut volume0 = model.liquid_volume();
-        let mut resumed_dt = None;
-        if restart {
-            let path = flow_checkpoint_path(output_dir);
-            let failed = |source: CheckpointError| RunError::Checkpoint {
-                path: path.clone(),
-                source,
-            };
-            let c = Checkpoint::read(&path).map_err(failed)?;
+        if let Some(r) = restore {
+            let c = r.checkpoint;
             let (state, meta) =
-                read_flow_checkpoint(&c, &grid, model.scheme_name()).map_err(failed)?;
-            // A well-formed file whose state the model refuses (γ outside [0, 1], a
-            // non-finite velocity): the checkpoint is at fault, not the scene.
-            model.restore(&state).map_err(|e| {
-                failed(CheckpointError::Record(format!(
-                    "the state it holds is refused: {e}"
-                )))
-            })?;
+                read_flow(c, &grid, model.scheme_name()).map_err(|e| r.failed(e))?;
+            model.restore(&state).map_err(|e| r.refused(e))?;
+            if let FluidSolver::TwoPhase(m) = &mut model
+                && c.has(FLUX_FIT_POTENTIAL)
+            {
+                let mut psi = CellField::zeros(&grid);
+                c.field_into(FLUX_FIT_POTENTIAL, &mut psi)
+                    .map_err(|e| r.failed(e))?;
+                m.restore_flux_fit_potential(&psi)
+                    .map_err(|e| r.refused(e))?;
+            }
             volume0 = volume0.map(|_| meta.volume0);
-            resumed_dt = Some(meta.previous_dt);
         }
         // Output after this time (s) is dropped: a restarted run writes it again.
-        let keep_until = if restart {
-            model.time()
-        } else {
-            f64::NEG_INFINITY
-        };
+        let restart = restore.is_some();
+        let keep_until = restore.map_or(f64::NEG_INFINITY, |r| r.keep_until);
         let fields_out = VtkSeries::new(output_dir, "fields", scene.output.compress, keep_until)?;
         let probes = if scene.output.probes.is_empty() {
             None
@@ -297,7 +288,6 @@ impl FluidPart {
             fields_out,
             probes,
             volume0,
-            resumed_dt,
         })
     }
 
@@ -346,26 +336,28 @@ impl FluidPart {
         Ok(())
     }
 
-    /// The controller's last step recorded in the restored checkpoint (taken once).
-    pub(crate) fn take_resumed_dt(&mut self) -> Option<Option<f64>> {
-        self.resumed_dt.take()
+    /// Sets the void fraction of the model to the coupler's restored ε (the last step's,
+    /// which the interface limit of the next step reads) without touching the initial
+    /// liquid volume.
+    pub(crate) fn restore_void_fraction(&mut self, eps: &CellField) -> Result<(), FlowError> {
+        self.model.set_void_fraction(eps)
     }
 
-    /// Writes the checkpoint with the controller's last step `previous_dt`
-    /// (atomically: the previous one stays until the new one is complete).
-    pub(crate) fn write_checkpoint(&self, previous_dt: Option<f64>) -> Result<(), RunError> {
-        let path = flow_checkpoint_path(&self.output_dir);
-        let meta = RunMeta {
+    /// Adds the fluid's records to the checkpoint `c`: the flow state, the scheme and
+    /// grid, the initial liquid volume, and the flux fit's potential once it exists.
+    pub(crate) fn checkpoint_into(&self, c: &mut Checkpoint) {
+        let meta = FlowMeta {
             scheme: self.model.scheme_name(),
-            previous_dt,
             volume0: self.volume0.unwrap_or(0.0),
         };
-        flow_checkpoint(&self.model.state(), meta)
-            .write(&path)
-            .map_err(|source| RunError::Checkpoint {
-                path: path.clone(),
-                source,
-            })
+        set_flow(c, &self.model.state(), meta);
+        if let Some(psi) = self
+            .model
+            .two_phase()
+            .and_then(TwoPhaseModel::flux_fit_potential)
+        {
+            c.set_field(FLUX_FIT_POTENTIAL, psi);
+        }
     }
 
     /// Writes the residual history of a failed pressure solve beside the output.

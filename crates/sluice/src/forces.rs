@@ -66,7 +66,7 @@ fn switched(name: &'static str, key: &str, switch: Switch, ratio: f64) -> ForceC
 
 /// The forces of a coupled scene in the order the plan prints them: drag (always),
 /// the pressure gradient (model A) or buoyancy (model B), the added mass, the capillary
-/// force.
+/// force, and the wet collisions (the contacts' restitution from their Stokes number).
 pub fn coupling_forces(scene: &Scene) -> Vec<ForceChoice> {
     let c = &scene.coupling;
     let ratio = density_ratio(scene);
@@ -98,5 +98,36 @@ pub fn coupling_forces(scene: &Scene) -> Vec<ForceChoice> {
             reason: "no coupling.capillary".into(),
         },
     });
+    out.push(ForceChoice {
+        name: "wet collisions",
+        on: c.wet_collisions,
+        reason: if c.wet_collisions {
+            "e = e_dry exp(−35/St), no rebound below St = 10, Legendre et al. 2006 (coupling.wet_collisions: true)".into()
+        } else {
+            "contacts keep the materials' dry restitution (coupling.wet_collisions: false)".into()
+        },
+    });
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coupling_forces;
+
+    fn wet(scene_coupling: &str) -> Option<bool> {
+        let text = format!(
+            "(domain: (size: (1.0, 1.0, 1.0), cells: (4, 4, 4)), end_time: 1.0{scene_coupling})"
+        );
+        let scene = sluice_io::scene::parse_scene(&text, "inline").unwrap();
+        coupling_forces(&scene)
+            .into_iter()
+            .find(|f| f.name == "wet collisions")
+            .map(|f| f.on)
+    }
+
+    #[test]
+    fn the_plan_lists_wet_collisions_off_unless_the_scene_asks() {
+        assert_eq!(wet(""), Some(false));
+        assert_eq!(wet(", coupling: (wet_collisions: true)"), Some(true));
+    }
 }

@@ -20,6 +20,7 @@
 
 mod build;
 mod checkpoint;
+pub mod drag_range;
 mod error;
 mod fluid_part;
 mod fluid_solver;

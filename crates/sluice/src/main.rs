@@ -15,8 +15,10 @@ const USAGE: &str = "sluice — gas–liquid–solid flow simulation
 
 usage:
   sluice run SCENE.ron                   run a scene: particles, one or two fluids, or both coupled
-  sluice run SCENE.ron --restart         continue a fluid run from the checkpoint in its
-                                         output directory (output.checkpoint_interval)
+  sluice run SCENE.ron --restart         continue a run (particles, one or two fluids, or
+                                         both coupled) bit for bit from the checkpoint
+                                         OUTPUT/checkpoint/flow.ckpt that the scene's
+                                         output.checkpoint_interval writes
   sluice check SCENE.ron [SCENE.ron …]   validate scenes and print what each would model
   sluice help                            this text";
 
@@ -107,11 +109,16 @@ fn run(path: &str, restart: bool) -> Result<(), sluice::RunError> {
             }
         );
     }
-    if let (Some(t), Some(m)) = (sim.last_checkpoint(), sim.model()) {
-        say!(
-            "  restart   from the checkpoint at t = {t} s, step {}",
-            m.flow().steps()
-        );
+    if let Some(t) = sim.last_checkpoint() {
+        let steps = match (sim.model(), sim.dem()) {
+            (Some(m), Some(d)) => {
+                format!("fluid step {}, DEM step {}", m.flow().steps(), d.steps())
+            }
+            (Some(m), None) => format!("step {}", m.flow().steps()),
+            (None, Some(d)) => format!("DEM step {}", d.steps()),
+            (None, None) => String::new(),
+        };
+        say!("  restart   from the checkpoint at t = {t} s, {steps}");
     }
     say!("  files     {}", sim.output_dir().display());
     let cells = sim

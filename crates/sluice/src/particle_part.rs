@@ -1,11 +1,14 @@
 //! The particles of a run: the DEM world of `sluice-dem` built from the scene
-//! ([`crate::build::dem_world`]), its ParaView series of particles, its diagnostics, and
-//! the check that every particle stays inside the domain. The time loop that steps it is
-//! [`crate::Simulation`]'s.
+//! ([`crate::build::dem_world`]) and restored from a checkpoint, its ParaView series of
+//! particles, its diagnostics, and the check that every particle stays inside the
+//! domain. The time loop that steps it is [`crate::Simulation`]'s.
 
 use crate::RunError;
+use crate::checkpoint::Restore;
+use crate::checkpoint::particles::{restore_world, set_world};
 use sluice_dem::World;
 use sluice_io::Scene;
+use sluice_io::checkpoint::Checkpoint;
 use sluice_io::output::{ParticleData, VtkSeries};
 use std::path::Path;
 
@@ -28,16 +31,24 @@ pub struct ParticlePart {
 }
 
 impl ParticlePart {
-    /// The particles of `scene`, output in `output_dir` (an earlier run's series there
-    /// is replaced).
-    pub(crate) fn build(scene: &Scene, output_dir: &Path) -> Result<ParticlePart, RunError> {
-        let world = crate::build::dem_world(scene)?;
+    /// The particles of `scene`, restored from the checkpoint `restore` if given, output
+    /// in `output_dir` (an earlier run's series there is replaced, or for a restart
+    /// kept up to the checkpoint).
+    pub(crate) fn build(
+        scene: &Scene,
+        output_dir: &Path,
+        restore: Option<Restore<'_>>,
+    ) -> Result<ParticlePart, RunError> {
+        let mut world = crate::build::dem_world(scene)?;
+        if let Some(r) = restore {
+            restore_world(r.checkpoint, &mut world).map_err(|e| r.failed(e))?;
+        }
         let particles_out = if scene.output.particles {
             Some(VtkSeries::new(
                 output_dir,
                 "particles",
                 scene.output.compress,
-                f64::NEG_INFINITY,
+                restore.map_or(f64::NEG_INFINITY, |r| r.keep_until),
             )?)
         } else {
             None
@@ -54,6 +65,11 @@ impl ParticlePart {
     /// The DEM world.
     pub fn world(&self) -> &World {
         &self.world
+    }
+
+    /// Adds the particles' records (the world's state) to the checkpoint `c`.
+    pub(crate) fn checkpoint_into(&self, c: &mut Checkpoint) {
+        set_world(c, &self.world.save_state());
     }
 
     /// The DEM world, to step it.

@@ -69,6 +69,9 @@ pub struct CouplingModel {
     pub forces: Vec<crate::forces::ForceChoice>,
     /// Void-fraction method.
     pub void_fraction: String,
+    /// Warnings on choices the scene makes doubtful, each naming its key (a drag law
+    /// outside its Reynolds range, [`crate::drag_range`]).
+    pub warnings: Vec<String>,
 }
 
 /// What a scene would model, decided once from the scene.
@@ -193,8 +196,25 @@ impl Plan {
                 }
             };
         }
+        let mut kernel_warnings = Vec::new();
         if scene.has_fluid() && scene.has_particles() {
-            check_coupling(scene, &grid, largest)?;
+            kernel_warnings = check_coupling(scene, &grid, largest)?;
+        } else if scene.coupling != sluice_io::scene::Coupling::default() {
+            // Every coupling key acts between a fluid and particles; set on a scene with
+            // one of them only, it would be read and ignored.
+            return Err(PlanError::Coupling {
+                key: "coupling".into(),
+                message: format!(
+                    "the scene has {}; the coupling acts between a fluid and particles: remove the coupling section or add the missing part",
+                    if scene.has_fluid() {
+                        "a fluid but no particles"
+                    } else if scene.has_particles() {
+                        "particles but no fluid"
+                    } else {
+                        "neither a fluid nor particles"
+                    }
+                ),
+            });
         }
         let dem = scene.has_particles().then(|| DemModel {
             particles,
@@ -213,6 +233,15 @@ impl Plan {
                 formulation: format!("{:?}", c.formulation),
                 forces: crate::forces::coupling_forces(scene),
                 void_fraction: format!("{:?} (ε_min = {})", c.void_fraction, c.min_void_fraction),
+                warnings: crate::drag_range::drag_range_warning(
+                    scene,
+                    crate::build::drag_law(c.drag).as_ref(),
+                    largest,
+                    crate::build::fastest_inlet(&boundaries),
+                )
+                .into_iter()
+                .chain(kernel_warnings)
+                .collect(),
             }
         });
         let mut patches: Vec<String> = sluice_mesh::Side::ALL
@@ -337,6 +366,9 @@ impl fmt::Display for Plan {
                     force.reason
                 )?;
             }
+            for w in &c.warnings {
+                writeln!(f, "  warning   {w}")?;
+            }
         }
         if !self.patches.is_empty() {
             writeln!(
@@ -367,7 +399,11 @@ impl fmt::Display for Plan {
 /// one cell overfills it and ε jumps by more than a cell's worth as the centre crosses
 /// a face; use `ExactOverlap` or `Smoothed`), and a capillary force without both a gas
 /// and a liquid (equation (16) acts on the interface).
-fn check_coupling(scene: &Scene, grid: &sluice_mesh::Grid, largest: f64) -> Result<(), PlanError> {
+fn check_coupling(
+    scene: &Scene,
+    grid: &sluice_mesh::Grid,
+    largest: f64,
+) -> Result<Vec<String>, PlanError> {
     use sluice_io::scene::VoidFractionMethod;
     let h = sluice_mesh::Axis::ALL
         .into_iter()
@@ -390,8 +426,52 @@ fn check_coupling(scene: &Scene, grid: &sluice_mesh::Grid, largest: f64) -> Resu
             message: "a capillary force (Li & Li 2017, eq. (16)) acts on a gas–liquid interface; the scene has one fluid: remove the key or add the other fluid".into(),
         });
     }
-    Ok(())
+    Ok(kernel_warning(scene.coupling.void_fraction, largest, h)
+        .into_iter()
+        .collect())
 }
+
+/// A warning for a void-fraction kernel that `cargo xtask validate --case
+/// coupling/stability` measured more than 10 % off a lone bead's terminal speed for
+/// particles of `d` in cells of `h` (2 mm and 0.2 mm glass hovering in water, d/h =
+/// 0.2–2): a particle of about a cell fills its own cell, and the drag law's
+/// ε-correction and the fluid its cell drags along move its settling speed — the
+/// centroid by 26–33 % at d/h = 1, exact overlap by 17–32 % in 5 of its 6 runs at d/h =
+/// 1–2 (ε at the floor from 1.5) — where a kernel of 3 d keeps ε ≈ 1 and the speed
+/// within 2.2 % at every d/h, and one of 1 d within 2–11 %.
+fn kernel_warning(method: sluice_io::scene::VoidFractionMethod, d: f64, h: f64) -> Option<String> {
+    use sluice_io::scene::VoidFractionMethod as V;
+    let sizes = format!(
+        "particles of {} mm in cells of {} mm",
+        short(d * 1e3),
+        short(h * 1e3)
+    );
+    let fix = format!(
+        "expected Smoothed(bandwidth: {}) (3 particle diameters, in m) or cells of at least {} mm",
+        short(3.0 * d),
+        short(2.0 * d * 1e3)
+    );
+    match method {
+        V::Centroid if d > 0.5 * h => Some(format!(
+            "coupling.void_fraction: Centroid with {sizes} (d/Δx = {}): each particle's whole volume in one cell leaves ε = {} there, and lone beads settled 26–33 % off their terminal speed at d/Δx = 1 (coupling/stability); {fix}",
+            short(d / h),
+            short(1.0 - std::f64::consts::PI / 6.0 * (d / h).powi(3)),
+        )),
+        V::ExactOverlap if d >= h => Some(format!(
+            "coupling.void_fraction: ExactOverlap with {sizes} (d/Δx = {}): a particle as large as a cell fills most of it, and lone beads settled 17–32 % off their terminal speed in 5 of 6 runs at d/Δx = 1–2, with ε at its floor from 1.5 (coupling/stability); {fix}",
+            short(d / h)
+        )),
+        V::Smoothed { bandwidth } if d >= h && bandwidth < SMOOTHED_MIN * d => Some(format!(
+            "coupling.void_fraction: Smoothed with a bandwidth of {} m for {sizes}: a kernel narrower than {SMOOTHED_MIN} particle diameter spreads a particle as large as a cell little beyond its own cells, towards ExactOverlap's 17–32 % error (one of 1 diameter was 2–11 % off, of 3 within 2.2 %: coupling/stability); {fix}",
+            short(bandwidth)
+        )),
+        _ => None,
+    }
+}
+
+/// The narrowest smoothing kernel, in particle diameters, that the stability chart
+/// measured for particles as large as a cell (2–11 % off; 3 diameters within 2.2 %).
+const SMOOTHED_MIN: f64 = 1.0;
 
 /// A number to 6 significant figures without trailing zeros.
 fn short(v: f64) -> String {

@@ -1,10 +1,11 @@
 //! The time loop, the only one. Models advance one step; the [`Simulation`] composes
 //! the components a scene needs — a fluid ([`FluidPart`]), particles ([`ParticlePart`])
 //! and the coupling between them ([`sluice_coupling::Coupler`]) — loops over time,
-//! schedules output and checkpoints, and stops, with a message saying where and why,
-//! when a run goes bad (a non-finite value, a failed pressure solve, a particle leaving
-//! the domain). Output already written stays intact: every VTK file and the `.pvd` index
-//! are replaced atomically and the CSV is appended row by row.
+//! schedules output and checkpoints ([`crate::flow_checkpoint_path`], for every kind of
+//! run), and stops, with a message saying where and why, when a run goes bad (a
+//! non-finite value, a failed pressure solve, a particle leaving the domain). Output
+//! already written stays intact: every VTK file and the `.pvd` index are replaced
+//! atomically and the CSV is appended row by row.
 //!
 //! A step of a scene with a fluid takes the step its limits allow (advective, viscous,
 //! interface, capillary and the coupling's own), shortened to meet output times, in the
@@ -13,6 +14,8 @@
 //! step, and the reaction the fluid still owes ([`Coupler::after_particles`]). A
 //! DEM-only scene steps the DEM at its own step.
 
+use crate::checkpoint::coupling::{read_coupler, set_coupler};
+use crate::checkpoint::{Restore, RunKind, RunMeta, read_run, set_run};
 use crate::fluid_part::{FLOW_DIAGNOSTICS, FluidPart, binding_limit};
 use crate::fluid_solver::StepSummary;
 use crate::particle_part::{PARTICLE_DIAGNOSTICS, ParticlePart};
@@ -20,6 +23,7 @@ use crate::{FluidModel, FluidSolver, Plan, RunError};
 use sluice_coupling::{Coupler, FluidView, NoCoupling};
 use sluice_dem::{SubCycling, World};
 use sluice_io::Scene;
+use sluice_io::checkpoint::Checkpoint;
 use sluice_io::output::{CsvSeries, OutputError};
 use sluice_vof::TimeStepControl;
 use std::path::{Path, PathBuf};
@@ -104,6 +108,8 @@ pub struct Simulation {
     checkpoint_every: Option<f64>,
     /// Time of the last checkpoint written or restarted from (s).
     last_checkpoint: Option<f64>,
+    /// The run records of the checkpoint restarted from, until the loop takes them.
+    resumed: Option<RunMeta>,
     /// The last step not shortened to meet an output time, and what set it.
     last_free: (f64, &'static str),
 }
@@ -140,12 +146,14 @@ impl Simulation {
 
     /// Builds the run of `scene` continued from the checkpoint in its output directory
     /// ([`crate::flow_checkpoint_path`], written by an earlier run with
-    /// `output.checkpoint_interval`): the state, the step count and the time-step
-    /// controller are restored, so the run goes on bit for bit as if it had not stopped;
-    /// output and diagnostics rows written after the checkpoint's time are dropped and
-    /// written again. The scene may change the end time and the output settings, not the
-    /// grid or the interface scheme (an error names the mismatch). Fluid runs without
-    /// particles write checkpoints.
+    /// `output.checkpoint_interval`): the fluid, the DEM world (contact history, fluid
+    /// terms and clock included) and the coupling's state, the step counts and the
+    /// time-step controller are restored, so the run goes on bit for bit as if it had
+    /// not stopped; output and diagnostics rows written after the checkpoint's time are
+    /// dropped and written again. The scene may change the end time and the output
+    /// settings, not the kind of run, the grid, the interface scheme or the particle set
+    /// (an error names the mismatch). Every kind of run writes checkpoints: particles,
+    /// one fluid or two, and both coupled.
     pub fn restart(scene: Scene, origin: &str) -> Result<Simulation, RunError> {
         Simulation::build(scene, origin, true)
     }
@@ -158,56 +166,81 @@ impl Simulation {
                 "{origin} has neither a fluid nor particles: nothing to simulate"
             )));
         }
-        if plan.dem.is_some() && scene.output.checkpoint_interval.is_some() {
-            return Err(RunError::Unsupported(format!(
-                "{origin}: output.checkpoint_interval: runs with particles write no checkpoints (fluid runs without particles do); remove the key"
-            )));
-        }
-        if plan.dem.is_some() && restart {
-            return Err(RunError::Unsupported(format!(
-                "{origin}: --restart continues fluid runs without particles; runs with particles write no checkpoints"
-            )));
-        }
         let output_dir = scene.resolve_path(&scene.output.directory);
         std::fs::create_dir_all(&output_dir).map_err(|e| OutputError::Io {
             path: output_dir.clone(),
             source: e,
         })?;
-        let fluid = if has_fluid {
+        let kind = RunKind::of(has_fluid, plan.dem.is_some());
+        let path = crate::flow_checkpoint_path(&output_dir);
+        let loaded = if restart {
+            let failed = |source| RunError::Checkpoint {
+                path: path.clone(),
+                source,
+            };
+            let c = Checkpoint::read(&path).map_err(failed)?;
+            let meta = read_run(&c, kind).map_err(failed)?;
+            // The run's time at the checkpoint: the fluid's, or a DEM-only run's clock.
+            let time = if kind.has_fluid() {
+                c.real("time")
+            } else {
+                crate::checkpoint::particles::saved_time(&c)
+            }
+            .map_err(failed)?;
+            Some((c, meta, time))
+        } else {
+            None
+        };
+        let restore = loaded.as_ref().map(|(c, _, time)| Restore {
+            checkpoint: c,
+            path: &path,
+            keep_until: *time,
+        });
+        let mut fluid = if has_fluid {
             Some(FluidPart::build(
                 &scene,
                 origin,
                 &output_dir,
-                restart,
+                restore,
                 crate::build::formulation(&scene),
             )?)
         } else {
             None
         };
         let particles = match plan.dem {
-            Some(_) => Some(ParticlePart::build(&scene, &output_dir)?),
+            Some(_) => Some(ParticlePart::build(&scene, &output_dir, restore)?),
             None => None,
         };
-        let mut fluid = fluid;
         let coupler: Box<dyn Coupler> = match (&mut fluid, &particles) {
             (Some(f), Some(p)) => {
                 let mut c = crate::build::coupler(&scene, f, p.world())?;
-                // The void fraction of the particles as they start, for the liquid volume
-                // and the output at t = 0 (the first step rebuilds it from the same
-                // positions).
-                c.to_fluid(p.world(), fluid_view(f.model()), scene.numerics.initial_dt)
-                    .map_err(|e| coupling_failed(f, f64::NAN, None, e))?;
-                if let Some(eps) = c.void_fraction() {
-                    f.set_initial_void_fraction(eps)?;
+                match restore {
+                    // The void fraction of the particles as they start, for the liquid
+                    // volume and the output at t = 0 (the first step rebuilds it from
+                    // the same positions).
+                    None => {
+                        c.to_fluid(p.world(), fluid_view(f.model()), scene.numerics.initial_dt)
+                            .map_err(|e| coupling_failed(f, f64::NAN, None, e))?;
+                        if let Some(eps) = c.void_fraction() {
+                            f.set_initial_void_fraction(eps)?;
+                        }
+                    }
+                    // The coupler's state of the checkpoint, and its ε in the fluid model
+                    // (the next step's interface limit reads it).
+                    Some(r) => {
+                        let state =
+                            read_coupler(r.checkpoint, f.grid()).map_err(|e| r.failed(e))?;
+                        c.restore(&state).map_err(|e| r.refused(e))?;
+                        if let Some(eps) = c.void_fraction() {
+                            f.restore_void_fraction(eps).map_err(|e| r.refused(e))?;
+                        }
+                    }
                 }
                 c
             }
             _ => Box::new(NoCoupling),
         };
-        let keep_until = match (&fluid, restart) {
-            (Some(f), true) => f.model().time(),
-            _ => f64::NEG_INFINITY,
-        };
+        let keep_until = restore.map_or(f64::NEG_INFINITY, |r| r.keep_until);
         let columns: Vec<(&str, &str)> = match (&fluid, &particles) {
             (Some(_), None) => FLOW_DIAGNOSTICS.to_vec(),
             (None, _) => DIAGNOSTICS.to_vec(),
@@ -224,13 +257,15 @@ impl Simulation {
             restart,
             keep_until,
         )?;
-        let restored = fluid.as_ref().filter(|_| restart).map(|f| f.model().time());
+        let restored = restore.map(|r| r.keep_until);
+        let resumed = loaded.as_ref().map(|(_, meta, _)| *meta);
         Ok(Simulation {
             control: TimeStepControl::new(scene.numerics.max_dt, 1.2),
             last_dt: scene.numerics.initial_dt,
             checkpoint_every: scene.output.checkpoint_interval,
             last_output: restored.unwrap_or(f64::NAN),
             last_checkpoint: restored,
+            resumed,
             last_free: (f64::NAN, "initial"),
             scene,
             plan,
@@ -290,26 +325,30 @@ impl Simulation {
         let mut last = None;
         let mut first;
         let mut k;
-        let resumed = self.fluid.as_mut().and_then(FluidPart::take_resumed_dt);
-        if let Some(previous) = resumed {
+        // The output time the loop starts from.
+        let start_output;
+        if let Some(meta) = self.resumed.take() {
             // Continuing a checkpoint, written at an output time: its output exists.
-            self.control =
-                TimeStepControl::new(self.scene.numerics.max_dt, 1.2).with_previous(previous);
+            self.control = TimeStepControl::new(self.scene.numerics.max_dt, 1.2)
+                .with_previous(meta.previous_dt);
             first = false;
-            k = (self.time() / interval * (1.0 + 1e-12)).floor() as u64 + 1;
-            if self.time() >= end * (1.0 - 1e-12) {
+            start_output = meta.output_time;
+            k = (start_output / interval * (1.0 + 1e-12)).floor() as u64 + 1;
+            if start_output >= end * (1.0 - 1e-12) {
                 return Ok(());
             }
         } else {
+            start_output = 0.0;
             self.write_output(None)?;
             // The first step is the scene's initial step; later ones follow the limits.
             self.control = TimeStepControl::new(self.scene.numerics.max_dt.min(self.last_dt), 1.2);
             first = true;
             k = 1;
         }
-        let mut next_checkpoint = self
-            .checkpoint_every
-            .map(|every| (self.time() / every * (1.0 + 1e-12)).floor() * every + every);
+        // Checkpoints follow the output times (a DEM-only run's clock stops within half a
+        // DEM step of them).
+        let after = |t: f64, every: f64| (t / every * (1.0 + 1e-12)).floor() * every + every;
+        let mut next_checkpoint = self.checkpoint_every.map(|e| after(start_output, e));
         loop {
             let target = (k as f64 * interval).min(end);
             if self.fluid.is_some() {
@@ -344,11 +383,10 @@ impl Simulation {
             }
             let max_speed = self.write_output(last)?;
             if let (Some(every), Some(next)) = (self.checkpoint_every, next_checkpoint)
-                && (self.time() >= next * (1.0 - 1e-12) || target >= end)
+                && (target >= next * (1.0 - 1e-12) || target >= end)
             {
-                self.write_checkpoint()?;
-                next_checkpoint =
-                    Some((self.time() / every * (1.0 + 1e-12)).floor() * every + every);
+                self.write_checkpoint(target)?;
+                next_checkpoint = Some(after(target, every));
             }
             progress(&Progress {
                 time: self.time(),
@@ -421,12 +459,33 @@ impl Simulation {
         Ok(summary)
     }
 
-    /// Writes the checkpoint of a fluid run.
-    fn write_checkpoint(&mut self) -> Result<(), RunError> {
+    /// Writes the checkpoint of the run at the output time `output_time` (s): the run's
+    /// records, the fluid's, the particles' and the coupling's, in one file replaced
+    /// atomically (the previous one stays until the new one is complete).
+    fn write_checkpoint(&mut self, output_time: f64) -> Result<(), RunError> {
+        let kind = RunKind::of(self.fluid.is_some(), self.particles.is_some());
+        let mut c = Checkpoint::new();
+        set_run(
+            &mut c,
+            RunMeta {
+                kind,
+                output_time,
+                previous_dt: self.control.previous(),
+            },
+        );
         if let Some(f) = &self.fluid {
-            f.write_checkpoint(self.control.previous())?;
-            self.last_checkpoint = Some(f.model().time());
+            f.checkpoint_into(&mut c);
         }
+        if let Some(p) = &self.particles {
+            p.checkpoint_into(&mut c);
+        }
+        if kind == RunKind::Coupled {
+            set_coupler(&mut c, &self.coupler.state());
+        }
+        let path = crate::flow_checkpoint_path(&self.output_dir);
+        c.write(&path)
+            .map_err(|source| RunError::Checkpoint { path, source })?;
+        self.last_checkpoint = Some(self.time());
         Ok(())
     }
 
