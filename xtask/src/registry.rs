@@ -155,5 +155,9 @@ pub fn all_cases() -> Vec<Case> {
     cases.extend(crate::cases::interface_drop::cases());
     cases.extend(crate::cases::interface_bubble::cases());
     cases.extend(crate::cases::coupling::cases());
+    cases.extend(crate::cases::coupling_fluidization::cases());
+    cases.extend(crate::cases::coupling_settling::cases());
+    cases.extend(crate::cases::coupling_stability::cases());
+    cases.extend(crate::cases::coupling_wet::cases());
     cases
 }

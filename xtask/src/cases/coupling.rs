@@ -19,7 +19,7 @@ use sluice_vof::{FlowModel, FlowParams, Fluid, SolveParams};
 
 /// `validation/single_particle_terminal_velocity_and_umf.csv` (COMPUTED: Schiller–Naumann
 /// terminal velocities and Wen–Yu U_mf of the beads of the paper's cases).
-const TERMINAL: &str =
+pub(crate) const TERMINAL: &str =
     include_str!("../../../validation/single_particle_terminal_velocity_and_umf.csv");
 
 /// The coupling cases.
@@ -66,12 +66,12 @@ pub fn cases() -> Vec<Case> {
     ]
 }
 
-fn e(x: impl std::fmt::Display) -> String {
+pub(crate) fn e(x: impl std::fmt::Display) -> String {
     x.to_string()
 }
 
 /// A seeded uniform draw in [0, 1) (splitmix64).
-fn uniform(state: &mut u64) -> f64 {
+pub(crate) fn uniform(state: &mut u64) -> f64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
     let mut z = *state;
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -189,7 +189,7 @@ fn void_fraction(mode: Mode) -> Result<Outcome, String> {
 
 /// A DEM world of one glass-like material (density `rho`, softened to E = 1e7 Pa: the
 /// cases have no lasting contacts).
-fn world(rho: f64, gravity: Vec3) -> Result<World, String> {
+pub(crate) fn world(rho: f64, gravity: Vec3) -> Result<World, String> {
     bead_world(
         Material {
             youngs_modulus: 1e7,
@@ -201,7 +201,7 @@ fn world(rho: f64, gravity: Vec3) -> Result<World, String> {
 }
 
 /// A DEM world of the one material `m` under `gravity`.
-fn bead_world(m: Material, gravity: Vec3) -> Result<World, String> {
+pub(crate) fn bead_world(m: Material, gravity: Vec3) -> Result<World, String> {
     let law = ContactLaw::hertz_mindlin();
     let materials = MaterialTable::new(vec![m], law.damping).map_err(e)?;
     World::new(
@@ -215,13 +215,15 @@ fn bead_world(m: Material, gravity: Vec3) -> Result<World, String> {
     .map_err(e)
 }
 
-fn params(drag: Box<dyn DragLaw>) -> CouplingParams {
+pub(crate) fn params(drag: Box<dyn DragLaw>) -> CouplingParams {
     CouplingParams {
         drag,
         void_fraction: VoidFractionMethod::ExactOverlap,
         min_void_fraction: 0.3,
         forces: Forces::default(),
         direction: Direction::TwoWay,
+        wet_collisions: None,
+        drag_treatment: sluice_coupling::DragTreatment::SemiImplicit,
     }
 }
 
@@ -466,7 +468,7 @@ fn momentum(mode: Mode) -> Result<Outcome, String> {
 
 /// Ergun (1952): the pressure gradient (Pa/m) of superficial speed `u` through a bed of
 /// void fraction `eps` and bead diameter `d`.
-fn ergun_gradient(u: f64, eps: f64, d: f64, rho: f64, mu: f64) -> f64 {
+pub(crate) fn ergun_gradient(u: f64, eps: f64, d: f64, rho: f64, mu: f64) -> f64 {
     let s = 1.0 - eps;
     150.0 * mu * u * s * s / (eps.powi(3) * d * d) + 1.75 * rho * u * u * s / (eps.powi(3) * d)
 }

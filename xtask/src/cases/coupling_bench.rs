@@ -1,33 +1,145 @@
 //! Benchmarks of sluice-coupling: the coupling's own cost per fluid step (void fraction,
-//! forces, exchange) against the DEM sub-steps of the same step, and the whole coupled
-//! step of the spout bed.
+//! forces, exchange) against the DEM sub-steps of the same step, the whole coupled step
+//! of the spout bed, and, when OpenFOAM's `DPMFoam` is installed, the same beads and
+//! cells in DPMFoam beside sluice: coupled particle-steps per second per core.
 
 use crate::bench::{BenchCase, BenchResult, Figure};
 use crate::cases::dem_bench::bed_world;
+use crate::cases::dpmfoam;
 use sluice_coupling::drag::DuPlessisMasliyah;
 use sluice_coupling::void_fraction::VoidFractionMethod;
-use sluice_coupling::{Coupler, CouplingParams, Direction, FluidView, Forces, UnresolvedCoupler};
-use sluice_dem::SubCycling;
+use sluice_coupling::{Coupler, FluidView, UnresolvedCoupler};
+use sluice_dem::{SubCycling, World};
 use sluice_mesh::{Boundaries, Grid, PatchKind, Side, TimeFunction};
 use sluice_vof::{FlowModel, FlowParams, Fluid};
 use std::time::Instant;
 
 /// The coupling benchmarks.
 pub fn benches() -> Vec<BenchCase> {
-    vec![BenchCase {
-        name: "coupling/spout-bed",
-        description: "the settled 24,500-bead spout bed (E = 1e7 Pa) in air on 5 mm cells, two-way: the coupling's time per fluid step against the DEM sub-steps', and simulated seconds per wall hour",
-        run: spout_bed,
-    }]
+    vec![
+        BenchCase {
+            name: "coupling/spout-bed",
+            description: "the settled 24,500-bead spout bed (E = 1e7 Pa) in air on 5 mm cells, two-way: the coupling's time per fluid step against the DEM sub-steps', simulated seconds per wall hour and coupled particle-steps per second per core",
+            run: spout_bed,
+        },
+        BenchCase {
+            name: "coupling/dpmfoam",
+            description: "the same beads and cells in OpenFOAM v1912 DPMFoam (pairCollision Hertz + Tsuji, Ergun / Wen & Yu drag, same fluid step) beside sluice, 1 core, when installed: coupled particle-steps per CPU second and the ratio sluice / DPMFoam",
+            run: dpmfoam_bench,
+        },
+    ]
+}
+
+/// The spout bed's box (m), from the origin.
+const EXTENT: [f64; 3] = [0.15, 0.015, 0.75];
+/// Its cells, 5 mm cubes.
+const CELLS: [usize; 3] = [30, 3, 150];
+/// Air speed through the inlet at z = 0 (m/s).
+const INLET_SPEED: f64 = 1.5;
+/// Air at 20 °C.
+const AIR: Fluid = Fluid {
+    density: 1.205,
+    viscosity: 1.81e-5,
+};
+/// Gravity (m/s²).
+const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
+/// The fluid step (s).
+const DT: f64 = 1e-4;
+/// Untimed coupled steps before the timed ones.
+const WARM_STEPS: usize = 2;
+
+/// Timed fluid steps: the quick mode's and the full one's.
+fn timed_steps(quick: bool) -> usize {
+    if quick { 10 } else { 50 }
+}
+
+/// What the timed steps of sluice's coupled spout bed took.
+struct SpoutRun {
+    /// Beads.
+    beads: usize,
+    /// Timed fluid steps.
+    steps: usize,
+    /// DEM sub-steps of the timed steps, all together.
+    dem_steps: usize,
+    /// DEM sub-steps of the last step.
+    last_substeps: usize,
+    /// Wall seconds of the coupling's three parts, the fluid step and the DEM steps.
+    coupling: f64,
+    fluid: f64,
+    dem: f64,
+    /// CPU seconds of the calling thread over the timed steps, where Linux tells them.
+    cpu: Option<f64>,
+}
+
+impl SpoutRun {
+    /// Wall seconds of the whole coupled steps.
+    fn total(&self) -> f64 {
+        self.coupling + self.fluid + self.dem
+    }
+
+    /// Bead × DEM sub-steps of the timed steps.
+    fn particle_steps(&self) -> f64 {
+        (self.beads * self.dem_steps) as f64
+    }
 }
 
 fn spout_bed(quick: bool) -> BenchResult {
     let mut world = bed_world(1e7, 200)?;
-    let g = Grid::from_extent([0.0; 3], [0.15, 0.015, 0.75], [30, 3, 150])
-        .map_err(|x| x.to_string())?;
+    let r = run_spout_bed(&mut world, timed_steps(quick))?;
+    let n = r.beads as f64;
+    let total = r.total();
+    let figure = |name: &str, value: f64, unit: &'static str| Figure {
+        name: name.into(),
+        size: n,
+        value,
+        unit,
+    };
+    eprintln!(
+        "    {} fluid steps of {DT:e} s, {} DEM sub-steps (last step {}): coupling {:.3} s, fluid {:.3} s, DEM {:.3} s",
+        r.steps, r.dem_steps, r.last_substeps, r.coupling, r.fluid, r.dem
+    );
+    Ok(vec![
+        figure(
+            "coupling over DEM spout-bed",
+            r.coupling / r.dem,
+            "coupling time / DEM sub-steps' time",
+        ),
+        figure(
+            "coupled step spout-bed",
+            r.steps as f64 * DT / total * 3600.0,
+            "simulated s per wall hour",
+        ),
+        figure(
+            "coupled particle-steps per core spout-bed",
+            r.particle_steps() / total / rayon::current_num_threads() as f64,
+            "particle-steps/s per core",
+        ),
+        figure(
+            "share coupling spout-bed",
+            r.coupling / total,
+            "share of the coupled step",
+        ),
+        figure(
+            "share fluid spout-bed",
+            r.fluid / total,
+            "share of the coupled step",
+        ),
+        figure(
+            "share DEM spout-bed",
+            r.dem / total,
+            "share of the coupled step",
+        ),
+    ])
+}
+
+/// sluice's coupled spout bed from `world`: the inlet, outlet and walls of the box,
+/// the Du Plessis & Masliyah drag, exact-overlap void fraction, the pressure-gradient
+/// force, two-way; `WARM_STEPS` untimed steps and `steps` timed ones of `DT`.
+fn run_spout_bed(world: &mut World, steps: usize) -> Result<SpoutRun, String> {
+    let g = Grid::from_extent([0.0; 3], EXTENT, CELLS).map_err(|x| x.to_string())?;
     let mut sides: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::NoSlipWall);
     sides[Side::ZMin as usize] = PatchKind::VelocityInlet {
-        speed: TimeFunction::Constant(1.5),
+        speed: TimeFunction::Constant(INLET_SPEED),
         liquid_fraction: 0.0,
     };
     sides[Side::ZMax as usize] = PatchKind::PressureOutlet {
@@ -35,45 +147,44 @@ fn spout_bed(quick: bool) -> BenchResult {
         backflow_liquid_fraction: 0.0,
     };
     let b = Boundaries::new(&g, sides, Vec::new()).map_err(|x| x.to_string())?;
-    let air = Fluid {
-        density: 1.205,
-        viscosity: 1.81e-5,
-    };
     let fp = FlowParams {
-        gravity: [0.0, 0.0, -9.81],
+        gravity: GRAVITY,
         ..FlowParams::default()
     };
-    let mut flow = FlowModel::new(&g, b, air, fp).map_err(|x| x.to_string())?;
-    let params = CouplingParams {
-        drag: Box::new(DuPlessisMasliyah),
-        void_fraction: VoidFractionMethod::ExactOverlap,
-        min_void_fraction: 0.3,
-        // Glass in air: the added mass is off, as the program decides (ρ_f/ρ_p = 5e-4).
-        forces: Forces {
-            pressure_gradient: true,
-            added_mass: None,
-            capillary: None,
-        },
-        direction: Direction::TwoWay,
-    };
+    let mut flow = FlowModel::new(&g, b, AIR, fp).map_err(|x| x.to_string())?;
+    let params = crate::cases::coupling_fluidization::gas_params(
+        Box::new(DuPlessisMasliyah),
+        VoidFractionMethod::ExactOverlap,
+    );
     let view = FluidView {
         flow: &flow,
         liquid_fraction: None,
     };
     let mut coupler = UnresolvedCoupler::new(params, view).map_err(|x| x.to_string())?;
-    let dt = 1e-4;
-    let steps = if quick { 10 } else { 50 };
-    let (mut t_coupling, mut t_fluid, mut t_dem) = (0.0, 0.0, 0.0);
-    let mut substeps = 0;
-    for s in 0..steps + 2 {
-        let timed = s >= 2; // two warm-up steps
+    let dt = DT;
+    let mut r = SpoutRun {
+        beads: world.particles().len(),
+        steps,
+        dem_steps: 0,
+        last_substeps: 0,
+        coupling: 0.0,
+        fluid: 0.0,
+        dem: 0.0,
+        cpu: None,
+    };
+    let mut cpu0 = None;
+    for s in 0..steps + WARM_STEPS {
+        let timed = s >= WARM_STEPS;
+        if s == WARM_STEPS {
+            cpu0 = crate::bench::thread_cpu_seconds();
+        }
         let t0 = Instant::now();
         let view = FluidView {
             flow: &flow,
             liquid_fraction: None,
         };
         coupler
-            .to_fluid(&world, view, dt)
+            .to_fluid(world, view, dt)
             .map_err(|x| x.to_string())?;
         let t1 = Instant::now();
         flow.step(dt, &coupler.forcing())
@@ -84,7 +195,7 @@ fn spout_bed(quick: bool) -> BenchResult {
             liquid_fraction: None,
         };
         coupler
-            .to_particles(view, &mut world, dt)
+            .to_particles(view, world, dt)
             .map_err(|x| x.to_string())?;
         let t3 = Instant::now();
         world
@@ -93,52 +204,106 @@ fn spout_bed(quick: bool) -> BenchResult {
         world.step().map_err(|x| x.to_string())?;
         let t4 = Instant::now();
         coupler
-            .after_particles(&mut world, dt)
+            .after_particles(world, dt)
             .map_err(|x| x.to_string())?;
         let t5 = Instant::now();
         if timed {
-            t_coupling += ((t1 - t0) + (t3 - t2) + (t5 - t4)).as_secs_f64();
-            t_fluid += (t2 - t1).as_secs_f64();
-            t_dem += (t4 - t3).as_secs_f64();
-            substeps = world.last_substeps();
+            r.coupling += ((t1 - t0) + (t3 - t2) + (t5 - t4)).as_secs_f64();
+            r.fluid += (t2 - t1).as_secs_f64();
+            r.dem += (t4 - t3).as_secs_f64();
+            r.last_substeps = world.last_substeps();
+            r.dem_steps += r.last_substeps;
         }
     }
-    let n = world.particles().len() as f64;
-    let total = t_coupling + t_fluid + t_dem;
-    let figure = |name: String, value: f64, unit: &'static str| Figure {
-        name,
-        size: n,
+    r.cpu = cpu0
+        .zip(crate::bench::thread_cpu_seconds())
+        .map(|(a, b)| b - a);
+    Ok(r)
+}
+
+/// DPMFoam and sluice on the same spout bed, one core each: DPMFoam from the beads where
+/// sluice's bench starts them, then sluice's coupled steps from there. Coupled
+/// particle-steps (beads × DEM sub-steps, each code at its own) per CPU second of the
+/// whole coupled steps (DPMFoam's `ExecutionTime`; sluice's thread CPU time, its wall
+/// time where Linux tells none: the machines are shared, and wall time would also count
+/// other jobs' turns on the core), and their ratio. Skipped with a message when DPMFoam
+/// is absent, and in the 2-thread pass (DPMFoam runs serially here).
+fn dpmfoam_bench(quick: bool) -> BenchResult {
+    let Some(exe) = dpmfoam::find() else {
+        eprintln!(
+            "    skip: no `DPMFoam` binary (install the Debian package openfoam, or set DPMFOAM)"
+        );
+        return Ok(Vec::new());
+    };
+    if rayon::current_num_threads() != 1 {
+        eprintln!("    DPMFoam runs serially: measured in the 1-thread pass only");
+        return Ok(Vec::new());
+    }
+    let mut world = bed_world(1e7, 200)?;
+    // DPMFoam takes about 2 CPU s a step here: at most 20 timed steps keep its run
+    // under a minute.
+    let steps = timed_steps(quick).min(20);
+    let foam = dpmfoam::run(
+        &exe,
+        &dpmfoam::SpoutBed {
+            world: &world,
+            extent: EXTENT,
+            cells: CELLS,
+            density: AIR.density,
+            viscosity: AIR.viscosity,
+            inlet_speed: INLET_SPEED,
+            gravity: GRAVITY,
+            dt: DT,
+            warm_steps: WARM_STEPS,
+            steps,
+        },
+    )?;
+    let ours = run_spout_bed(&mut world, steps)?;
+    let ours_seconds = ours.cpu.unwrap_or_else(|| ours.total());
+    let foam_speed = foam.particle_steps / foam.seconds;
+    let ours_speed = ours.particle_steps() / ours_seconds;
+    eprintln!(
+        "    {steps} fluid steps of {DT:e} s: DPMFoam {} parcels, move-collide sub-cycles {:?}, {:.2} CPU s; sluice {} beads, {} DEM sub-steps, {:.2} CPU s ({:.2} s wall)",
+        foam.parcels,
+        foam.subcycles,
+        foam.seconds,
+        ours.beads,
+        ours.dem_steps,
+        ours_seconds,
+        ours.total()
+    );
+    let size = ours.beads as f64;
+    let fig = |name: &str, value: f64, unit: &'static str| Figure {
+        name: name.into(),
+        size,
         value,
         unit,
     };
-    eprintln!(
-        "    {steps} fluid steps of {dt:e} s, {substeps} DEM sub-steps each: coupling {t_coupling:.3} s, fluid {t_fluid:.3} s, DEM {t_dem:.3} s"
-    );
     Ok(vec![
-        figure(
-            "coupling over DEM spout-bed".into(),
-            t_coupling / t_dem,
-            "coupling time / DEM sub-steps' time",
+        fig(
+            "dpmfoam coupled spout-bed",
+            foam_speed,
+            "particle-steps/s per core",
         ),
-        figure(
-            "coupled step spout-bed".into(),
-            steps as f64 * dt / total * 3600.0,
-            "simulated s per wall hour",
+        fig(
+            "sluice coupled spout-bed (same beads)",
+            ours_speed,
+            "particle-steps/s per core",
         ),
-        figure(
-            "share coupling spout-bed".into(),
-            t_coupling / total,
-            "share of the coupled step",
+        fig(
+            "sluice/dpmfoam coupled particle-steps per core",
+            ours_speed / foam_speed,
+            "ratio",
         ),
-        figure(
-            "share fluid spout-bed".into(),
-            t_fluid / total,
-            "share of the coupled step",
+        fig(
+            "dpmfoam/sluice CPU time of the same fluid steps",
+            foam.seconds / ours_seconds,
+            "ratio",
         ),
-        figure(
-            "share DEM spout-bed".into(),
-            t_dem / total,
-            "share of the coupled step",
+        fig(
+            "dpmfoam/sluice DEM steps per fluid step",
+            foam.subcycles.iter().sum::<usize>() as f64 / ours.dem_steps as f64,
+            "ratio",
         ),
     ])
 }

@@ -9,9 +9,9 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 
 use super::fluid::{DAM_A, WATER_AIR_SIGMA, floor_front};
+use super::foam::{self, block_mesh_dict, foam_file};
 
 /// What an interFoam run gave.
 pub struct FoamRun {
@@ -28,28 +28,7 @@ pub struct FoamRun {
 
 /// The `interFoam` binary, or `None` when it is not installed (or `INTERFOAM` names one).
 pub fn find() -> Option<String> {
-    let exe = std::env::var("INTERFOAM").unwrap_or_else(|_| "interFoam".into());
-    let ok = Command::new(&exe)
-        .arg("-help")
-        .env("WM_PROJECT_DIR", project_dir())
-        .stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .is_ok();
-    ok.then_some(exe)
-}
-
-/// `WM_PROJECT_DIR` for the OpenFOAM tools: the environment's, else the Debian
-/// package's `/usr/share/openfoam`.
-fn project_dir() -> String {
-    std::env::var("WM_PROJECT_DIR").unwrap_or_else(|_| "/usr/share/openfoam".into())
-}
-
-const HEADER: &str = "FoamFile\n{\n    version 2.0;\n    format ascii;\n";
-
-fn foam_file(class: &str, object: &str, body: &str) -> String {
-    format!("{HEADER}    class {class};\n    object {object};\n}}\n{body}")
+    foam::find("INTERFOAM", "interFoam")
 }
 
 /// Runs interFoam on the dam break with `cells_per_a` cells across the column, to
@@ -62,11 +41,7 @@ pub fn run(
     write_interval: f64,
     max_co: f64,
 ) -> Result<FoamRun, String> {
-    let dir = std::env::temp_dir().join(format!(
-        "sluice-interfoam-{}-{cells_per_a}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = foam::scratch_dir(&format!("sluice-interfoam-{cells_per_a}"));
     let result = write_case(&dir, cells_per_a, t_end, write_interval, max_co)
         .and_then(|cells| run_case(exe, &dir, cells_per_a, cells));
     let _ = std::fs::remove_dir_all(&dir);
@@ -87,21 +62,14 @@ fn write_case(
     let mut add = |rel: &str, text: String| files.push((dir.join(rel), text));
     add(
         "system/blockMeshDict",
-        foam_file(
-            "dictionary",
-            "blockMeshDict",
-            &format!(
-                "convertToMeters 1;\nvertices\n(\n (0 0 0) ({lx} 0 0) ({lx} {ly} 0) (0 {ly} 0)\n \
-                 (0 0 {h}) ({lx} 0 {h}) ({lx} {ly} {h}) (0 {ly} {h})\n);\n\
-                 blocks\n(\n hex (0 1 2 3 4 5 6 7) ({nx} {ny} 1) simpleGrading (1 1 1)\n);\n\
-                 edges ();\nboundary\n(\n\
-                 leftWall {{ type wall; faces ((0 4 7 3)); }}\n\
-                 rightWall {{ type wall; faces ((2 6 5 1)); }}\n\
-                 lowerWall {{ type wall; faces ((1 5 4 0)); }}\n\
-                 atmosphere {{ type patch; faces ((3 7 6 2)); }}\n\
-                 frontAndBack {{ type empty; faces ((0 3 2 1) (4 5 6 7)); }}\n);\n\
-                 mergePatchPairs ();\n"
-            ),
+        block_mesh_dict(
+            [lx, ly, h],
+            [nx, ny, 1],
+            " leftWall { type wall; faces ((0 4 7 3)); }\n \
+             rightWall { type wall; faces ((2 6 5 1)); }\n \
+             lowerWall { type wall; faces ((1 5 4 0)); }\n \
+             atmosphere { type patch; faces ((3 7 6 2)); }\n \
+             frontAndBack { type empty; faces ((0 3 2 1) (4 5 6 7)); }\n",
         ),
     );
     add(
@@ -231,53 +199,15 @@ fn write_case(
         "0/alpha.water",
         foam_file("volScalarField", "alpha.water", &body),
     );
-    for (path, text) in files {
-        if let Some(parent) = path.parent() {
-            std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
-        }
-        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
-    }
+    foam::write_files(files)?;
     Ok(nx * ny)
 }
 
-fn tool(exe: &str, dir: &Path) -> Result<String, String> {
-    let out = Command::new(exe)
-        .arg("-case")
-        .arg(dir)
-        .env("WM_PROJECT_DIR", project_dir())
-        .stdin(Stdio::null())
-        .output()
-        .map_err(|e| format!("could not run {exe}: {e}"))?;
-    let text = String::from_utf8_lossy(&out.stdout).to_string();
-    if !out.status.success() {
-        let err = String::from_utf8_lossy(&out.stderr);
-        return Err(format!(
-            "{exe} failed ({}): {}",
-            out.status,
-            err.lines()
-                .filter(|l| !l.trim().is_empty())
-                .take(6)
-                .collect::<Vec<_>>()
-                .join(" | ")
-        ));
-    }
-    Ok(text)
-}
-
 fn run_case(exe: &str, dir: &Path, c: usize, cells: usize) -> Result<FoamRun, String> {
-    let block_mesh = Path::new(exe)
-        .parent()
-        .map(|p| p.join("blockMesh"))
-        .filter(|p| p.exists())
-        .map_or_else(|| "blockMesh".to_string(), |p| p.display().to_string());
-    tool(&block_mesh, dir)?;
-    let log = tool(exe, dir)?;
-    let steps = log.lines().filter(|l| l.starts_with("Time = ")).count();
-    let exec: Vec<f64> = log
-        .lines()
-        .filter_map(|l| l.strip_prefix("ExecutionTime = "))
-        .filter_map(|l| l.split_whitespace().next()?.parse().ok())
-        .collect();
+    foam::block_mesh(exe, dir)?;
+    let log = foam::tool(exe, dir)?;
+    let steps = foam::step_blocks(&log).len();
+    let exec = foam::execution_times(&log);
     let (Some(first), Some(last)) = (exec.first(), exec.last()) else {
         return Err(format!("{exe}: no ExecutionTime in its log"));
     };

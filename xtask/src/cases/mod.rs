@@ -2,10 +2,16 @@
 
 pub mod coupling;
 pub mod coupling_bench;
+pub mod coupling_fluidization;
+pub mod coupling_settling;
+pub mod coupling_stability;
+pub mod coupling_wet;
 pub mod dem;
 pub mod dem_bench;
+pub mod dpmfoam;
 pub mod fluid;
 pub mod fluid_bench;
+pub mod foam;
 pub mod interface;
 pub mod interface_bench;
 pub mod interface_bubble;
