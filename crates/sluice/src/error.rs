@@ -27,6 +27,23 @@ pub enum RunError {
         /// What the DEM said.
         source: DemError,
     },
+    /// The DEM stopped during the run (the message names the particle).
+    #[error(
+        "DEM stopped at t = {time:.6} s after {step} DEM steps: {source}; the last good output is at t = {last_output:.6} s{}",
+        checkpoint_note(*.last_checkpoint)
+    )]
+    DemStopped {
+        /// DEM time (s).
+        time: f64,
+        /// DEM steps done.
+        step: u64,
+        /// Time of the last output written (s; NaN before the first).
+        last_output: f64,
+        /// Time of the last checkpoint (s), if the run writes them.
+        last_checkpoint: Option<f64>,
+        /// What the DEM said.
+        source: DemError,
+    },
     /// Writing output failed.
     #[error("output: {0}")]
     Output(#[from] OutputError),
@@ -76,7 +93,8 @@ pub enum RunError {
     },
     /// A particle left the domain through an open side.
     #[error(
-        "particle {id} left the domain at t = {time:.6} s (step {step}) at ({x:.6}, {y:.6}, {z:.6}) m; the last good output is at t = {last_output:.6} s"
+        "particle {id} left the domain at t = {time:.6} s (step {step}) at ({x:.6}, {y:.6}, {z:.6}) m; the last good output is at t = {last_output:.6} s{}",
+        checkpoint_note(*.last_checkpoint)
     )]
     Escaped {
         /// Particle id.
@@ -93,6 +111,8 @@ pub enum RunError {
         z: f64,
         /// Time of the last output written (s).
         last_output: f64,
+        /// Time of the last checkpoint (s), if the run writes them.
+        last_checkpoint: Option<f64>,
     },
 }
 
@@ -110,6 +130,23 @@ impl RunError {
     pub(crate) fn dem(key: &str, source: DemError) -> RunError {
         RunError::Dem {
             key: key.to_string(),
+            source,
+        }
+    }
+
+    /// The DEM's failure during the run of `world`, with the last good output and
+    /// checkpoint.
+    pub(crate) fn dem_stopped(
+        world: &sluice_dem::World,
+        last_output: f64,
+        last_checkpoint: Option<f64>,
+        source: DemError,
+    ) -> RunError {
+        RunError::DemStopped {
+            time: world.time(),
+            step: world.steps(),
+            last_output,
+            last_checkpoint,
             source,
         }
     }

@@ -78,7 +78,11 @@ impl ParticlePart {
     }
 
     /// Errors with the first particle outside the domain: it left through an open side.
-    pub(crate) fn check_inside(&self, last_output: f64) -> Result<(), RunError> {
+    pub(crate) fn check_inside(
+        &self,
+        last_output: f64,
+        last_checkpoint: Option<f64>,
+    ) -> Result<(), RunError> {
         let p = self.world.particles();
         for (n, x) in p.positions().iter().enumerate() {
             if (0..3).any(|a| x[a] < self.lo[a] || x[a] > self.hi[a]) {
@@ -90,6 +94,7 @@ impl ParticlePart {
                     y: x.y,
                     z: x.z,
                     last_output,
+                    last_checkpoint,
                 });
             }
         }

@@ -375,11 +375,18 @@ impl Simulation {
                 let dt = world.time_step();
                 self.last_free = (dt, "DEM");
                 while world.time() < target - 0.5 * dt {
-                    world.step().map_err(|e| RunError::dem("run", e))?;
+                    if let Err(e) = world.step() {
+                        return Err(RunError::dem_stopped(
+                            world,
+                            self.last_output,
+                            self.last_checkpoint,
+                            e,
+                        ));
+                    }
                 }
             }
             if let Some(p) = &self.particles {
-                p.check_inside(self.last_output)?;
+                p.check_inside(self.last_output, self.last_checkpoint)?;
             }
             let max_speed = self.write_output(last)?;
             if let (Some(every), Some(next)) = (self.checkpoint_every, next_checkpoint)
@@ -450,10 +457,18 @@ impl Simulation {
             self.coupler
                 .to_particles(fluid_view(fluid.model()), world, dt)
                 .map_err(fail)?;
-            world
+            let (last_output, last_checkpoint) = (self.last_output, self.last_checkpoint);
+            if let Err(e) = world
                 .set_time_step(dt, SubCycling::Allow)
-                .map_err(|e| RunError::dem("run", e))?;
-            world.step().map_err(|e| RunError::dem("run", e))?;
+                .and_then(|_| world.step())
+            {
+                return Err(RunError::dem_stopped(
+                    world,
+                    last_output,
+                    last_checkpoint,
+                    e,
+                ));
+            }
             self.coupler.after_particles(world, dt).map_err(fail)?;
         }
         Ok(summary)
