@@ -489,6 +489,11 @@ fn fluidization(mode: Mode) -> Result<Outcome, String> {
                 "1",
                 "the fixed branch of the run against Ergun (1952) at the bed's own ε",
             ));
+            // The fluid's force on the beads equals Δp·A here too: the part of the weight
+            // the plateau misses rests on the distributor. The bed's bottom layer stays
+            // on it (80–93 of its ~96 beads touching in the 4 cm column) while the bed
+            // above breathes with a period of ~0.13 s; those beads gather ε and ∇p partly
+            // from the empty plenum under the DEM floor.
             out.metrics.push(windowed(
                 mode,
                 Metric::new(
