@@ -127,7 +127,9 @@ pub enum PatchKind {
     FreeSlipWall,
     /// Prescribed normal speed into the domain (m/s), tangential velocity zero.
     VelocityInlet {
-        /// Speed along the inward normal as a function of time (m/s).
+        /// Speed along the inward normal as a function of time (m/s). A flow with a
+        /// void fraction ε reads it as superficial, the volume flux per area, and gives
+        /// the face the interstitial speed / ε.
         speed: TimeFunction,
         /// Liquid fraction γ of the inflowing fluid (0 = gas, 1 = liquid).
         liquid_fraction: Real,

@@ -78,6 +78,54 @@ pub struct VoidFraction<'a> {
     pub new: &'a CellField,
 }
 
+/// Makes the prescribed speed of every velocity-inlet face a superficial one: the face
+/// velocity becomes `speed / ε_face`, the interstitial speed, so that the volume flux
+/// `ε u A` through the face is `speed × A`, the gas flow a fluidised bed is run at,
+/// whether or not particles lie on the inlet. Without particles (ε = 1) nothing changes.
+fn superficial_inlets(u: &mut StaggeredVector, eps: &StaggeredVector, b: &Boundaries) {
+    use sluice_mesh::Side;
+    for side in Side::ALL {
+        match side.axis() {
+            Axis::X => superficial_side(&mut u.x, &eps.x, b, side),
+            Axis::Y => superficial_side(&mut u.y, &eps.y, b, side),
+            Axis::Z => superficial_side(&mut u.z, &eps.z, b, side),
+        }
+    }
+}
+
+/// [`superficial_inlets`] on the boundary faces of `side`, for the velocity component
+/// `u` normal to it and its face void fraction `eps`.
+fn superficial_side<L: sluice_mesh::Location>(
+    u: &mut sluice_mesh::Field<L>,
+    eps: &sluice_mesh::Field<L>,
+    b: &Boundaries,
+    side: sluice_mesh::Side,
+) {
+    let axis = side.axis();
+    let n = u.grid().cells();
+    if !u.grid().is_active(axis) {
+        return;
+    }
+    let [ta, tb] = axis.others();
+    let face = if side.is_max() { n[axis.index()] } else { 0 } as isize;
+    for t1 in 0..n[tb.index()] {
+        for t0 in 0..n[ta.index()] {
+            if !matches!(
+                b.kind_at(side, [t0, t1]),
+                sluice_mesh::PatchKind::VelocityInlet { .. }
+            ) {
+                continue;
+            }
+            let mut ijk = [0isize; 3];
+            ijk[axis.index()] = face;
+            ijk[ta.index()] = t0 as isize;
+            ijk[tb.index()] = t1 as isize;
+            let [i, j, k] = ijk;
+            *u.get_mut(i, j, k) /= eps.get(i, j, k);
+        }
+    }
+}
+
 /// The largest change of the void fraction's volume over a step, relative to the
 /// particles' volume `Σ (1 − ε) V`, that a domain sealed by walls and periodic sides
 /// accepts. The mixture is incompressible, so in a sealed domain `Σ ∂ε/∂t V` is zero
@@ -515,6 +563,7 @@ impl FlowModel {
                 cell_to_face(&self.eps_cell[c], &mut self.eps_face[c])?;
             }
             self.check_volume_source()?;
+            superficial_inlets(&mut self.velocity, &self.eps_face[0], &self.boundaries);
             true
         } else {
             false
@@ -557,6 +606,9 @@ impl FlowModel {
         predict(&self.velocity, &terms, dt, &mut self.star);
         self.check_finite_star()?;
         self.fill_star_ghosts(t_new)?;
+        if with_eps {
+            superficial_inlets(&mut self.star, &self.eps_face[1], &self.boundaries);
+        }
 
         let eps_new = with_eps.then_some(&self.eps_face[1]);
         if self.coefficients_dirty || with_eps || forcing.implicit.is_some() {
@@ -629,6 +681,9 @@ impl FlowModel {
             t_new,
             flow_velocity_rule(Axis::Z, w),
         )?;
+        if with_eps {
+            superficial_inlets(&mut self.velocity, &self.eps_face[1], &self.boundaries);
+        }
         flux_divergence(&self.velocity, eps_new, &mut self.flux, &mut self.div)?;
         let (e0, e1) = (&self.eps_cell[0], &self.eps_cell[1]);
         let max_divergence = {

@@ -303,3 +303,47 @@ fn a_sealed_box_refuses_a_void_fraction_that_changes_its_volume() {
     };
     sealed.step(1e-3, &kept).unwrap();
 }
+
+/// A velocity inlet's speed is superficial: under a porous layer that covers the inlet
+/// (ε = 0.4), the volume flux ε u per area is the inlet speed on every face of the
+/// column, so the gas leaves the top (ε = 1) at that speed and moves through the layer
+/// at the interstitial speed / ε. Continuity ∂ε/∂t + ∇·(ε u) = 0 with a fixed ε makes
+/// ε u uniform along a column whose ε varies along it only; the solver's tolerance
+/// (1e-12 relative) bounds the departure.
+#[test]
+fn an_inlet_under_a_porous_layer_prescribes_the_superficial_speed() {
+    use sluice_mesh::{PatchKind, Side, TimeFunction};
+    let g = grid();
+    let eps = layer(&g);
+    let speed = 0.01;
+    let mut sides: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::FreeSlipWall);
+    sides[Side::ZMin as usize] = PatchKind::VelocityInlet {
+        speed: TimeFunction::Constant(speed),
+        liquid_fraction: 0.0,
+    };
+    sides[Side::ZMax as usize] = PatchKind::PressureOutlet {
+        pressure: 0.0,
+        backflow_liquid_fraction: 0.0,
+    };
+    let b = Boundaries::new(&g, sides, Vec::new()).unwrap();
+    let mut flow = FlowModel::new(&g, b, AIR, params(Formulation::A)).unwrap();
+    let forcing = Forcing {
+        void_fraction: Some(VoidFraction {
+            old: &eps,
+            new: &eps,
+        }),
+        ..Forcing::default()
+    };
+    for _ in 0..5 {
+        flow.step(1e-3, &forcing).unwrap();
+    }
+    let w = flow.velocity().z.clone();
+    // Faces k = 1 and 2 lie in the layer, 10 above it, 20 is the outlet.
+    for (k, e) in [(1, 0.4), (2, 0.4), (10, 1.0), (20, 1.0)] {
+        let flux = e * w.get(4, 0, k);
+        assert!(
+            (flux / speed - 1.0).abs() < 1e-9,
+            "face {k}: ε u = {flux} m/s against {speed}"
+        );
+    }
+}

@@ -86,7 +86,8 @@ pub enum BoundaryKind {
     FreeSlipWall,
     /// Prescribed normal inflow speed.
     VelocityInlet {
-        /// Speed into the domain (m/s).
+        /// Superficial speed into the domain (m/s): the volume flux per area, also where
+        /// particles lie on the inlet (the gas then enters their pores at speed / ε).
         speed: Speed,
         /// Liquid fraction γ of the inflow, 0 (gas) to 1 (liquid). Default 0.
         #[serde(default)]
