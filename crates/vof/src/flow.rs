@@ -509,9 +509,9 @@ impl FlowModel {
         if !sealed {
             return Ok(());
         }
+        let v = self.grid.cell_volume();
         let (mut change, mut solid) = (0.0, 0.0);
         self.eps_cell[1].for_each_interior(|[i, j, k], e1| {
-            let v = self.grid.cell_volume();
             change += (e1 - self.eps_cell[0].get(i, j, k)) * v;
             solid += (1.0 - e1) * v;
         });

@@ -215,6 +215,27 @@ pub(crate) fn bead_world(m: Material, gravity: Vec3) -> Result<World, String> {
     .map_err(e)
 }
 
+/// The boundaries of an up-flow column: `walls` on the sides, a velocity inlet of
+/// `speed` and liquid fraction `gamma` at z-min, a pressure outlet at 0 Pa at z-max whose
+/// backflow carries the same `gamma`.
+pub(crate) fn up_flow_column(
+    g: &Grid,
+    walls: PatchKind,
+    speed: TimeFunction,
+    gamma: f64,
+) -> Result<Boundaries, String> {
+    let mut sides: [PatchKind; 6] = std::array::from_fn(|_| walls.clone());
+    sides[Side::ZMin as usize] = PatchKind::VelocityInlet {
+        speed,
+        liquid_fraction: gamma,
+    };
+    sides[Side::ZMax as usize] = PatchKind::PressureOutlet {
+        pressure: 0.0,
+        backflow_liquid_fraction: gamma,
+    };
+    Boundaries::new(g, sides, Vec::new()).map_err(e)
+}
+
 pub(crate) fn params(drag: Box<dyn DragLaw>) -> CouplingParams {
     CouplingParams {
         drag,
@@ -243,16 +264,12 @@ fn hover(
     let (nx, nz) = (5, 24);
     let w = nx as f64 * cell;
     let g = Grid::from_extent([0.0; 3], [w, w, nz as f64 * cell], [nx, nx, nz]).map_err(e)?;
-    let mut sides: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::FreeSlipWall);
-    sides[Side::ZMin as usize] = PatchKind::VelocityInlet {
-        speed: TimeFunction::Constant(speed),
-        liquid_fraction: 1.0,
-    };
-    sides[Side::ZMax as usize] = PatchKind::PressureOutlet {
-        pressure: 0.0,
-        backflow_liquid_fraction: 1.0,
-    };
-    let b = Boundaries::new(&g, sides, Vec::new()).map_err(e)?;
+    let b = up_flow_column(
+        &g,
+        PatchKind::FreeSlipWall,
+        TimeFunction::Constant(speed),
+        1.0,
+    )?;
     let fp = FlowParams {
         gravity: [0.0, 0.0, -9.81],
         ..FlowParams::default()
@@ -560,16 +577,7 @@ fn ergun(mode: Mode) -> Result<Outcome, String> {
     for &label in labels {
         let mut points = Vec::new();
         for &u in speeds {
-            let mut sides: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::FreeSlipWall);
-            sides[Side::ZMin as usize] = PatchKind::VelocityInlet {
-                speed: TimeFunction::Constant(u),
-                liquid_fraction: 0.0,
-            };
-            sides[Side::ZMax as usize] = PatchKind::PressureOutlet {
-                pressure: 0.0,
-                backflow_liquid_fraction: 0.0,
-            };
-            let b = Boundaries::new(&g, sides, Vec::new()).map_err(e)?;
+            let b = up_flow_column(&g, PatchKind::FreeSlipWall, TimeFunction::Constant(u), 0.0)?;
             let mut flow = FlowModel::new(&g, b, air, FlowParams::default()).map_err(e)?;
             let view = FluidView {
                 flow: &flow,

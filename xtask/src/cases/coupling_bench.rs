@@ -4,13 +4,14 @@
 //! cells in DPMFoam beside sluice: coupled particle-steps per second per core.
 
 use crate::bench::{BenchCase, BenchResult, Figure};
+use crate::cases::coupling::up_flow_column;
 use crate::cases::dem_bench::bed_world;
 use crate::cases::dpmfoam;
 use sluice_coupling::drag::DuPlessisMasliyah;
 use sluice_coupling::void_fraction::VoidFractionMethod;
 use sluice_coupling::{Coupler, FluidView, UnresolvedCoupler};
 use sluice_dem::{SubCycling, World};
-use sluice_mesh::{Boundaries, Grid, PatchKind, Side, TimeFunction};
+use sluice_mesh::{Grid, PatchKind, TimeFunction};
 use sluice_vof::{FlowModel, FlowParams, Fluid};
 use std::time::Instant;
 
@@ -137,16 +138,12 @@ fn spout_bed(quick: bool) -> BenchResult {
 /// force, two-way; `WARM_STEPS` untimed steps and `steps` timed ones of `DT`.
 fn run_spout_bed(world: &mut World, steps: usize) -> Result<SpoutRun, String> {
     let g = Grid::from_extent([0.0; 3], EXTENT, CELLS).map_err(|x| x.to_string())?;
-    let mut sides: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::NoSlipWall);
-    sides[Side::ZMin as usize] = PatchKind::VelocityInlet {
-        speed: TimeFunction::Constant(INLET_SPEED),
-        liquid_fraction: 0.0,
-    };
-    sides[Side::ZMax as usize] = PatchKind::PressureOutlet {
-        pressure: 0.0,
-        backflow_liquid_fraction: 0.0,
-    };
-    let b = Boundaries::new(&g, sides, Vec::new()).map_err(|x| x.to_string())?;
+    let b = up_flow_column(
+        &g,
+        PatchKind::NoSlipWall,
+        TimeFunction::Constant(INLET_SPEED),
+        0.0,
+    )?;
     let fp = FlowParams {
         gravity: GRAVITY,
         ..FlowParams::default()

@@ -7,13 +7,14 @@
 //! and the drag is Gidaspow's Ergun / Wen–Yu law, so that Wen–Yu's U_mf is the law's own
 //! prediction at the bed's packing.
 
+use crate::cases::coupling::up_flow_column;
 use crate::cases::coupling::{e, ergun_gradient};
 use crate::registry::{Case, Chart, Metric, Mode, Outcome, Series};
 use sluice_coupling::drag::{DragLaw, DuPlessisMasliyah, GidaspowErgunWenYu};
 use sluice_coupling::void_fraction::VoidFractionMethod;
 use sluice_coupling::{Coupler, CouplingParams, Direction, FluidView, Forces, UnresolvedCoupler};
 use sluice_dem::{ContactLaw, Material, MaterialTable, SubCycling, Vec3, Wall, World, WorldParams};
-use sluice_mesh::{Boundaries, CellField, Grid, PatchKind, Side, StaggeredVector, TimeFunction};
+use sluice_mesh::{CellField, Grid, PatchKind, StaggeredVector, TimeFunction};
 use sluice_vof::{FlowModel, FlowParams, Fluid, Forcing};
 
 /// Air at 20 °C, as in `validation/umf_ergun_glass_2p5mm_air.csv`.
@@ -187,16 +188,12 @@ fn run_column(column: &Column, drag: Box<dyn DragLaw>) -> Result<Curve, String> 
         [nx, 3, nz],
     )
     .map_err(e)?;
-    let mut sides: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::FreeSlipWall);
-    sides[Side::ZMin as usize] = PatchKind::VelocityInlet {
-        speed: TimeFunction::Table(vec![(0.0, 0.0), (column.ramp, TOP_SPEED)]),
-        liquid_fraction: 0.0,
-    };
-    sides[Side::ZMax as usize] = PatchKind::PressureOutlet {
-        pressure: 0.0,
-        backflow_liquid_fraction: 0.0,
-    };
-    let b = Boundaries::new(&g, sides, Vec::new()).map_err(e)?;
+    let b = up_flow_column(
+        &g,
+        PatchKind::FreeSlipWall,
+        TimeFunction::Table(vec![(0.0, 0.0), (column.ramp, TOP_SPEED)]),
+        0.0,
+    )?;
     let gravity = -9.81;
     let fp = FlowParams {
         gravity: [0.0, 0.0, gravity],
@@ -379,18 +376,23 @@ fn read_umf(points: &[(f64, f64)], level: f64) -> Result<f64, String> {
     }
     let b = sxy / sxx;
     let a = my - b * mx;
-    // b U² + a U − level = 0, the positive root.
-    let u = if b.abs() < 1e-300 {
-        level / a
-    } else {
-        (-a + (a * a + 4.0 * b * level).sqrt()) / (2.0 * b)
-    };
+    let u = speed_at(a, b, level);
     if !(u.is_finite() && u > 0.0) {
         return Err(format!(
             "the fixed-bed fit Δp = {a:.4}U + {b:.4}U² does not reach the plateau {level:.1} Pa"
         ));
     }
     Ok(u)
+}
+
+/// The speed U > 0 at which a drop of Ergun's form a U + b U² reaches `level`: the
+/// positive root of b U² + a U − level = 0.
+fn speed_at(a: f64, b: f64, level: f64) -> f64 {
+    if b.abs() < 1e-300 {
+        level / a
+    } else {
+        (-a + (a * a + 4.0 * b * level).sqrt()) / (2.0 * b)
+    }
 }
 
 /// The plateau: the mean Δp over the points at U ≥ 1.3 U_mf (Wen–Yu), well past the
@@ -455,18 +457,12 @@ fn fluidization(mode: Mode) -> Result<Outcome, String> {
         let umf = read_umf(&curve.points, level)?;
         let checked = label == "GidaspowErgunWenYu";
         if checked {
-            // Ergun's U_mf at the bed's own ε: where its gradient carries the weight.
+            // Ergun's U_mf at the bed's own ε: where its gradient, a U + b U² (its
+            // coefficients read from the gradient at 1 and 2 m/s), carries the weight.
             let target = (1.0 - curve.eps) * (RHO_P - AIR.density) * 9.81;
-            let (mut lo, mut hi) = (0.0, 10.0);
-            for _ in 0..100 {
-                let mid = 0.5 * (lo + hi);
-                if ergun_gradient(mid, curve.eps, D, AIR.density, AIR.viscosity) > target {
-                    hi = mid;
-                } else {
-                    lo = mid;
-                }
-            }
-            let umf_ergun = 0.5 * (lo + hi);
+            let ergun = |u| ergun_gradient(u, curve.eps, D, AIR.density, AIR.viscosity);
+            let b = 0.5 * (ergun(2.0) - 2.0 * ergun(1.0));
+            let umf_ergun = speed_at(ergun(1.0) - b, b, target);
             out.metrics.push(Metric::info(
                 format!("beads in the bed, packing ε = {:.3}", curve.eps),
                 curve.beads as f64,

@@ -15,6 +15,7 @@
 //! `Δt K/(ρε) > 2`: the centroid kernel, which puts a bead's whole drag into one cell,
 //! breaks it on cells near the bead's size even where `Δt < 2τ_p`.
 
+use crate::cases::coupling::up_flow_column;
 use crate::cases::coupling::{TERMINAL, e, params, world};
 use crate::registry::{Case, Chart, Metric, Mode, Outcome, Series};
 use sluice_coupling::drag::{
@@ -25,7 +26,7 @@ use sluice_coupling::{
     Coupler, CouplingParams, DragTreatment, FluidView, UnresolvedCoupler, step_flow,
 };
 use sluice_dem::{ParticleSpec, Vec3};
-use sluice_mesh::{Boundaries, FaceVelocity, Grid, PatchKind, Side, TimeFunction};
+use sluice_mesh::{FaceVelocity, Grid, PatchKind, TimeFunction};
 use sluice_vof::{FlowModel, FlowParams, Fluid};
 
 /// The case.
@@ -235,16 +236,12 @@ fn hover(b: &Bead, row: &Row, h: f64, duration: f64) -> Result<Run, String> {
     let nz = 3 * nx;
     let w = nx as f64 * h;
     let grid = Grid::from_extent([0.0; 3], [w, w, nz as f64 * h], [nx, nx, nz]).map_err(e)?;
-    let mut sides: [PatchKind; 6] = std::array::from_fn(|_| PatchKind::FreeSlipWall);
-    sides[Side::ZMin as usize] = PatchKind::VelocityInlet {
-        speed: TimeFunction::Constant(b.u_t),
-        liquid_fraction: 1.0,
-    };
-    sides[Side::ZMax as usize] = PatchKind::PressureOutlet {
-        pressure: 0.0,
-        backflow_liquid_fraction: 1.0,
-    };
-    let boundaries = Boundaries::new(&grid, sides, Vec::new()).map_err(e)?;
+    let boundaries = up_flow_column(
+        &grid,
+        PatchKind::FreeSlipWall,
+        TimeFunction::Constant(b.u_t),
+        1.0,
+    )?;
     let fp = FlowParams {
         gravity: [0.0, 0.0, -G],
         ..FlowParams::default()
