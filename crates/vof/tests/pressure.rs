@@ -113,9 +113,14 @@ fn manufactured_3d_jacobi_and_multigrid_with_jump() {
     }
 }
 
-/// Iterations of a random right-hand side on an `n` grid with an outlet on top.
+/// Iterations of a random right-hand side on an `n` grid, closed.
 fn iterations(n: [usize; 3], kind: PreconditionerKind) -> usize {
-    let g = grid(n);
+    iterations_on(&grid(n), kind)
+}
+
+/// Iterations of a random right-hand side on `g`, closed.
+fn iterations_on(g: &Grid, kind: PreconditionerKind) -> usize {
+    let g = g.clone();
     let b = boundaries(&g, false, false);
     let op = PoissonOperator::new(&g, &b).unwrap();
     let params = SolveParams {
@@ -350,6 +355,28 @@ fn the_solve_is_exact_under_binary_units_of_the_right_hand_side() {
             );
         }
     }
+}
+
+#[test]
+fn multigrid_semi_coarsens_a_thin_column() {
+    // The spout bed's 30 × 3 × 150 cubes of 5 mm: the 3 cells across reach one cell
+    // after two levels and are kept there while x and z coarsen on to a small
+    // coarsest level.
+    let column = Grid::from_extent([0.0; 3], [0.15, 0.015, 0.75], [30, 3, 150]).unwrap();
+    let op = PoissonOperator::new(&column, &boundaries(&column, true, false)).unwrap();
+    let mg = sluice_vof::Multigrid::new(&op, 2);
+    let levels = mg.level_cells();
+    assert_eq!(levels[2][1], 1, "{levels:?}");
+    assert!(levels.len() >= 5, "{levels:?}");
+    assert!(levels.last().unwrap().iter().product::<usize>() <= 64);
+    // Multigrid's convergence does not depend on the grid's shape or size: a thin
+    // column of 13,500 cells needs at most twice the iterations of a cube of 13,824
+    // (stopping the hierarchy at the first axis under 4 cells gave 8× the cube's).
+    let cube = Grid::from_extent([0.0; 3], [0.12; 3], [24, 24, 24]).unwrap();
+    let thin = iterations_on(&column, PreconditionerKind::Multigrid);
+    let full = iterations_on(&cube, PreconditionerKind::Multigrid);
+    eprintln!("column {thin}, cube {full}");
+    assert!(thin <= 2 * full, "column {thin}, cube {full}");
 }
 
 #[test]

@@ -1,9 +1,11 @@
 //! Geometric multigrid V-cycle used as a fixed SPD preconditioner for CG.
 //!
-//! Levels halve every active axis (flat axes stay flat, so a 2-D `ny = 1` grid coarsens
-//! in x and z only; an odd count `n` gives `⌈n/2⌉`, the last coarse cell covering one
-//! fine cell) while all active counts are at least 4 and the level has more than 64
-//! cells. Coarse operators are rediscretised: a coarse face takes the mean of the fine
+//! Levels halve every active axis of at least 2 cells (4 when periodic; flat axes stay
+//! flat, so a 2-D `ny = 1` grid coarsens in x and z only; an odd count `n` gives
+//! `⌈n/2⌉`, the last coarse cell covering one fine cell; an axis down to one cell keeps
+//! it while the others go on: semi-coarsening, so the 3 cells across a thin column do
+//! not stop the hierarchy) while some axis can be halved and the level has more than
+//! 64 cells. Coarse operators are rediscretised: a coarse face takes the mean of the fine
 //! face conductances it covers (face averaging), which carries a variable `β = ε/ρ` with
 //! jumps and the Dirichlet faces of pressure outlets down the hierarchy. Restriction is
 //! `2^{-d}` times the sum of the children, prolongation injects (piecewise constant), so
@@ -234,10 +236,15 @@ fn restrict_conductance(fine: &Conductance, coarse: &mut Conductance) {
     fine.coarsen_into(coarse);
 }
 
-/// The coarse index of fine index `s` along an axis (halved when active).
+/// The coarse index of fine index `s` along an axis (halved or kept).
 #[inline]
-fn coarse(s: usize, active: bool) -> usize {
-    if active { s / 2 } else { s }
+fn coarse(s: usize, halved: bool) -> usize {
+    if halved { s / 2 } else { s }
+}
+
+/// Which axes the coarse level halves: those whose count changed.
+fn halved(fine: &Stencil, coarse_level: &Stencil) -> [bool; 3] {
+    [0, 1, 2].map(|a| fine.n[a] != coarse_level.n[a])
 }
 
 /// Coarse residual: `2^{-d}` times the sum of the children (the mean of the `2^d`
@@ -245,7 +252,7 @@ fn coarse(s: usize, active: bool) -> usize {
 fn restrict(fine: &Stencil, coarse_level: &Stencil, r: &[f64], out: &mut [f64]) {
     let nf = fine.n;
     let nc = coarse_level.n;
-    let act = fine.active;
+    let act = halved(fine, coarse_level);
     let children = act.iter().filter(|&&a| a).count();
     let w = 1.0 / (1usize << children) as f64;
     let per_x = if act[0] { 2 } else { 1 };
@@ -281,7 +288,7 @@ fn restrict(fine: &Stencil, coarse_level: &Stencil, r: &[f64], out: &mut [f64]) 
 /// `x_fine += P x_coarse` (injection).
 fn prolong_add(fine: &Stencil, coarse_level: &Stencil, xc: &[f64], x: &mut [f64]) {
     let nc = coarse_level.n;
-    let act = fine.active;
+    let act = halved(fine, coarse_level);
     let per_x = if act[0] { 2 } else { 1 };
     fine.par_rows(x, |j, k, _, row| {
         let start = nc[0] * (coarse(j, act[1]) + nc[1] * coarse(k, act[2]));

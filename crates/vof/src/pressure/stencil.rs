@@ -59,23 +59,32 @@ impl Conductance {
         ijk[0] + d[0] * (ijk[1] + d[1] * ijk[2])
     }
 
-    /// Whether every active axis can be halved (at least 4 cells; an odd count is
-    /// rounded up, its last coarse cell covering one fine cell) and the level is larger
-    /// than 64 cells.
-    pub fn can_coarsen(&self) -> bool {
-        (0..3).all(|a| !self.active[a] || self.n[a] >= 4) && self.n.iter().product::<usize>() > 64
+    /// Whether active axis `a` is halved on the next level: at least 2 cells, 4 on a
+    /// periodic axis (whose coarse cells must still pair across the seam); an odd count
+    /// is rounded up, its last coarse cell covering one fine cell.
+    pub fn halves(&self, a: usize) -> bool {
+        let least = if self.periodic[a] { 4 } else { 2 };
+        self.active[a] && self.n[a] >= least
     }
 
-    /// The conductances of the grid with every active axis halved (`⌈n/2⌉` cells of
-    /// `2h`): each coarse face takes the mean of the fine faces it covers (face
-    /// averaging). With an odd count the last coarse cell is treated as a full `2h` cell
+    /// Whether a coarser level exists: some active axis can be halved and the level is
+    /// larger than 64 cells. An axis too short to halve (down to one cell) keeps its
+    /// count while the others coarsen (semi-coarsening), so that a thin column's
+    /// hierarchy still reaches a small coarsest level.
+    pub fn can_coarsen(&self) -> bool {
+        (0..3).any(|a| self.halves(a)) && self.n.iter().product::<usize>() > 64
+    }
+
+    /// The conductances of the grid with every axis that [`Conductance::halves`] halved
+    /// (`⌈n/2⌉` cells of `2h`), the others as they are: each coarse face takes the mean
+    /// of the fine faces it covers (face averaging). With an odd count the last coarse cell is treated as a full `2h` cell
     /// although it covers one fine cell: the level is a preconditioner, and the operator
     /// stays a symmetric graph Laplacian with non-negative weights.
     pub fn coarsen(&self) -> Conductance {
-        let f = |a: usize, v: usize| if self.active[a] { v.div_ceil(2) } else { v };
+        let f = |a: usize, v: usize| if self.halves(a) { v.div_ceil(2) } else { v };
         let n = [f(0, self.n[0]), f(1, self.n[1]), f(2, self.n[2])];
         let h = [0, 1, 2].map(|a| {
-            if self.active[a] {
+            if self.halves(a) {
                 2.0 * self.h[a]
             } else {
                 self.h[a]
@@ -101,11 +110,13 @@ impl Conductance {
     }
 
     /// Face averaging into the storage of a coarse level made by [`Conductance::coarsen`]
-    /// (no allocation). Coarse face `c` along `a` sits on fine face `min(2c, n_a)` (the
-    /// boundary face when `n_a` is odd); across it, the fine faces of the children that
-    /// exist are averaged.
+    /// (no allocation). Coarse face `c` along a halved axis `a` sits on fine face
+    /// `min(2c, n_a)` (the boundary face when `n_a` is odd), along an axis kept as it is
+    /// on fine face `c`; across it, the fine faces of the children that exist are
+    /// averaged (two along each halved transverse axis, one along a kept one).
     pub fn coarsen_into(&self, coarse: &mut Conductance) {
         let n = coarse.n;
+        let halved = [0, 1, 2].map(|a| n[a] != self.n[a]);
         for a in 0..3 {
             if !self.active[a] {
                 continue;
@@ -113,11 +124,9 @@ impl Conductance {
             let d = Self::face_dims(n, a);
             let mut tang = [0usize; 2];
             let mut nt = 0;
-            for b in 0..3 {
-                if b != a && self.active[b] {
-                    tang[nt] = b;
-                    nt += 1;
-                }
+            for (b, _) in halved.iter().enumerate().filter(|&(b, &h)| b != a && h) {
+                tang[nt] = b;
+                nt += 1;
             }
             let children = 1usize << nt;
             let out = &mut coarse.beta[a];
@@ -126,10 +135,8 @@ impl Conductance {
                     for i in 0..d[0] {
                         let c = [i, j, k];
                         let mut base = c;
-                        for b in 0..3 {
-                            if self.active[b] {
-                                base[b] = 2 * c[b];
-                            }
+                        for (b, _) in halved.iter().enumerate().filter(|&(_, &h)| h) {
+                            base[b] = 2 * c[b];
                         }
                         base[a] = base[a].min(self.n[a]);
                         let (mut s, mut count) = (0.0, 0usize);
