@@ -1,14 +1,14 @@
 //! Particle-steps per second on the settled spout–fluid bed (24,500 glass beads of 2.5 mm
 //! in 0.15 × 0.015 × 0.75 m), with 1 and 2 threads, at E = 6e10 Pa (its stable step) and
-//! at a softened E = 1e7 Pa. Reads `../shared/refdata/beds/bed_E6e10.csv.gz` relative to
-//! the workspace root and skips with a message if absent. Also prints bytes per particle.
+//! at a softened E = 1e7 Pa. Reads `examples/beds/bed_E6e10.csv.gz` of the workspace (the
+//! bed the spout scene uses) and skips with a message if absent. Also prints bytes per particle.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use sluice_dem::*;
 
 const BED: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/refdata/beds/bed_E6e10.csv.gz"
+    "/../../examples/beds/bed_E6e10.csv.gz"
 );
 
 fn world(e_mod: f64) -> Option<World> {

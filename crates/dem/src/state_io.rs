@@ -1,5 +1,5 @@
 //! Packed states as CSV `id,x,y,z,d` (m), plain or gzip (detected by its magic bytes
-//! 1f 8b), the format of the reference beds in `refdata/beds/`. Lines starting with `#`
+//! 1f 8b), the format of the settled beds in the sluice repository's `examples/beds/`. Lines starting with `#`
 //! and a header line are skipped; every other malformed line is an error with its number.
 
 use crate::{DemError, Vec3, World};

@@ -163,17 +163,13 @@ fn malformed_bed_lines_are_errors_with_line_numbers() {
 }
 
 #[test]
-fn reference_bed_loads_when_present() {
-    // /work/shared/refdata/beds/bed_E6e10.csv.gz (24,500 beads of 2.5 mm); skipped with a
-    // message when the shared folder is absent.
+fn reference_bed_loads() {
+    // The spout bed's settled packing in the repository's examples (24,500 beads of
+    // 2.5 mm).
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/refdata/beds/bed_E6e10.csv.gz"
+        "/../../examples/beds/bed_E6e10.csv.gz"
     );
-    if !std::path::Path::new(path).exists() {
-        eprintln!("skip: {path} not found");
-        return;
-    }
     let bed = read_bed(path).unwrap();
     assert_eq!(bed.len(), 24_500);
     assert!(bed.iter().all(|b| (b.diameter - 2.5e-3).abs() < 1e-9));

@@ -229,7 +229,7 @@ fn oblique(theta: f64) -> Result<(f64, f64, f64), String> {
 }
 
 fn oblique_impact(_mode: Mode) -> Result<Outcome, String> {
-    let src = "rigid-body Coulomb theory, refdata/oblique_impact_rigid_body_theory.csv (Chung & Ooi 2011 Test 4)";
+    let src = "rigid-body Coulomb theory, validation/oblique_impact_rigid_body_theory.csv (Chung & Ooi 2011 Test 4)";
     let (mu, en) = (0.092f64, 0.98f64);
     let (mut et, mut om, mut ang) = (0.0f64, 0.0f64, 0.0f64);
     for k in 0..=9 {

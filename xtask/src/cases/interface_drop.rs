@@ -336,7 +336,7 @@ fn static_drop(mode: Mode) -> Result<Outcome, String> {
             "exact-curvature-spurious-velocity",
             exact.max_speed_end,
             "√(σ/ρD)",
-            format!("largest |u| at the end, {label}, κ = 1/R exact: balanced force reaches the solver tolerance (Francois et al. 2006 § 4.1); goal ≤ 1e-8 (Basilisk HF, level 5: {BASILISK_LEVEL5:e}, refdata/basilisk_spurious_currents_static_drop.csv)"),
+            format!("largest |u| at the end, {label}, κ = 1/R exact: balanced force reaches the solver tolerance (Francois et al. 2006 § 4.1); goal ≤ 1e-8 (Basilisk HF, level 5: {BASILISK_LEVEL5:e}, validation/basilisk_spurious_currents_static_drop.csv)"),
         )
         .reference(BASILISK_LEVEL5)
         .upper(1e-8),

@@ -8,7 +8,7 @@
 //!   linear interpolation) and inverts e(α) by bisection: the *exact* α, not the common
 //!   √5 |ln e|/√(π² + ln² e) approximation. Because the total normal force is clipped at
 //!   zero (no attraction), the contact ends when the force vanishes, and α is solved
-//!   for that ("noattr" column of `refdata/dem_damping_vs_restitution.csv`).
+//!   for that ("noattr" column of `validation/dem_damping_vs_restitution.csv` of the sluice repository).
 //! - **Linear dashpot** for the linear spring: F_d = −2ζ √(m* k) v_n. The textbook
 //!   ζ = −ln e / √(π² + ln² e) ([`linear_zeta`]) is exact only for the *unclipped*
 //!   oscillator; with the force clipped at zero the contact ends early and e comes out
