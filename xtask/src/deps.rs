@@ -1,4 +1,4 @@
-//! The dependency direction of DESIGN.md, checked against `cargo metadata` so it
+//! The dependency direction of ARCHITECTURE.md, checked against `cargo metadata` so it
 //! cannot drift:
 //!
 //! ```text

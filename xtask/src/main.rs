@@ -6,7 +6,7 @@
 //! - `cargo xtask bench [GROUP|GLOB] [--quick]` measures throughput (release build) and
 //!   writes `target/bench/report.json`, `report.md` and charts; `GROUP` is `mesh`, `dem`,
 //!   `fluid`, `interface` or `coupling`, a `GLOB` such as `fluid/interfoam` picks benchmarks by name.
-//! - `cargo xtask deps` checks the dependency direction of DESIGN.md against
+//! - `cargo xtask deps` checks the dependency direction of ARCHITECTURE.md against
 //!   `cargo metadata`.
 
 mod bench;
@@ -30,7 +30,7 @@ commands:
   bench [GROUP|GLOB] [--quick]
                  measure throughput (release build); write target/bench/report.{json,md}
                  (GROUP: mesh, dem, fluid; GLOB: e.g. fluid/interfoam)
-  deps           check the crate dependency direction of DESIGN.md";
+  deps           check the crate dependency direction of ARCHITECTURE.md";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -295,7 +295,7 @@ fn deps_cmd() -> Result<bool, String> {
         .map_err(|e| format!("ARCHITECTURE.md: {e}"))?;
     bad.extend(deps::architecture_gaps(&page));
     if bad.is_empty() {
-        println!("dependency direction follows DESIGN.md; ARCHITECTURE.md names every crate");
+        println!("dependency direction follows ARCHITECTURE.md, which names every crate");
         Ok(true)
     } else {
         for b in &bad {

@@ -12,7 +12,9 @@
 //!   [`sluice_dem::world::WorldState`];
 //! - the coupling (a run with both, [`coupling`]): the coupler's
 //!   [`sluice_coupling::CouplerState`] — ε of the last step, the momentum still owed to
-//!   the fluid, the last fluid velocity, the last step's report.
+//!   the fluid, the last fluid velocity, the last step's report;
+//! - the scene and the program version ([`scene`]), so that a restart under a changed
+//!   scene names the keys that differ.
 //!
 //! A restart refuses, with the record and the reason, a checkpoint of another format,
 //! another kind of run, another grid or interface scheme, or another particle set.
@@ -20,7 +22,9 @@
 //! checkpoints) are read as fluid runs.
 
 pub(crate) mod coupling;
+pub(crate) mod info;
 pub(crate) mod particles;
+pub(crate) mod scene;
 
 use std::path::{Path, PathBuf};
 

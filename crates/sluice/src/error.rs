@@ -4,6 +4,7 @@
 
 use crate::PlanError;
 use sluice_dem::DemError;
+use sluice_io::checkpoint::CheckpointError;
 use sluice_io::output::OutputError;
 use std::path::PathBuf;
 
@@ -73,6 +74,42 @@ pub enum RunError {
         /// What went wrong.
         source: sluice_io::checkpoint::CheckpointError,
     },
+    /// A restart found no checkpoint to continue from.
+    #[error(
+        "no checkpoint at {} to restart from (a run writes one when its scene sets output.checkpoint_interval); run without --restart to start from t = 0",
+        path.display()
+    )]
+    NoCheckpoint {
+        /// Where the checkpoint was looked for.
+        path: PathBuf,
+    },
+    /// A restart under a scene that differs from the checkpoint's in keys a restart may
+    /// not change ([`crate::RESTART_MAY_CHANGE`]).
+    #[error(
+        "checkpoint {} was written for another scene: {} changed; a restart may change only {} (restore the keys, or run without --restart to start anew)",
+        path.display(),
+        keys.join(", "),
+        crate::RESTART_MAY_CHANGE.join(", ")
+    )]
+    SceneChanged {
+        /// The checkpoint file.
+        path: PathBuf,
+        /// The scene keys that differ.
+        keys: Vec<String>,
+    },
+    /// A restart whose end time lies before the checkpoint's time.
+    #[error(
+        "end_time {end_time} s is before the checkpoint's time {checkpoint_time} s ({}): a restart cannot go back; set end_time (or --until) above {checkpoint_time} s to go on",
+        path.display()
+    )]
+    EndBeforeCheckpoint {
+        /// The scene's end time (s).
+        end_time: f64,
+        /// The checkpoint's time (s).
+        checkpoint_time: f64,
+        /// The checkpoint file.
+        path: PathBuf,
+    },
     /// The coupling refused the set-up or a step failed (the message names the particle
     /// or cell).
     #[error(
@@ -127,6 +164,27 @@ fn checkpoint_note(t: Option<f64>) -> String {
 }
 
 impl RunError {
+    /// Whether the error lies in what the run was given (the scene, a file it names, the
+    /// checkpoint to restart from: absent, torn or of another scene) rather than in the
+    /// run itself or the disk: the `sluice` command
+    /// exits 2 for these and 1 for a run that failed.
+    pub fn is_input(&self) -> bool {
+        matches!(
+            self,
+            RunError::Plan(_)
+                | RunError::Scene(_)
+                | RunError::Unsupported(_)
+                | RunError::Dem { .. }
+                | RunError::Checkpoint {
+                    source: CheckpointError::Corrupt { .. } | CheckpointError::Record(_),
+                    ..
+                }
+                | RunError::NoCheckpoint { .. }
+                | RunError::SceneChanged { .. }
+                | RunError::EndBeforeCheckpoint { .. }
+        )
+    }
+
     pub(crate) fn dem(key: &str, source: DemError) -> RunError {
         RunError::Dem {
             key: key.to_string(),

@@ -25,11 +25,15 @@ mod error;
 mod fluid_part;
 mod fluid_solver;
 mod forces;
+mod leftovers;
 mod particle_part;
 mod plan;
+mod run_control;
 mod simulation;
 
 pub use checkpoint::flow_checkpoint_path;
+pub use checkpoint::info::CheckpointInfo;
+pub use checkpoint::scene::{RESTART_MAY_CHANGE, SceneRecord};
 pub use error::RunError;
 pub use fluid_part::{FLOW_DIAGNOSTICS, FluidPart, REGION_SAMPLES, initial_liquid_fraction};
 pub use fluid_solver::{FluidSolver, SINGLE_PHASE, StepSummary};
@@ -39,6 +43,7 @@ pub use plan::{
     BYTES_PER_CELL_COUPLING, BYTES_PER_CELL_FLOW, BYTES_PER_CELL_INTERFACE, BYTES_PER_PARTICLE,
     CouplingModel, DemModel, FluidModel, Plan, PlanError, check,
 };
+pub use run_control::{RunControl, RunEnd, Timings};
 pub use simulation::{COUPLED_DIAGNOSTICS, DIAGNOSTICS, ParticleProgress, Progress, Simulation};
 pub use sluice_coupling as coupling;
 pub use sluice_dem as dem;

@@ -13,21 +13,27 @@
 //! fluid → particles ([`Coupler::to_particles`]), the DEM sub-steps at their own stable
 //! step, and the reaction the fluid still owes ([`Coupler::after_particles`]). A
 //! DEM-only scene steps the DEM at its own step.
+//!
+//! [`Simulation::run_with`] takes a [`RunControl`]: a callback after every step (for
+//! progress on the wall clock) and a stop flag, on which the run checkpoints the step it
+//! finished and returns [`RunEnd::Stopped`]; the library itself prints nothing.
 
 use crate::checkpoint::coupling::{read_coupler, set_coupler};
+use crate::checkpoint::scene::{VERSION, forbidden_changes, read_scene, set_scene};
 use crate::checkpoint::{Restore, RunKind, RunMeta, read_run, set_run};
 use crate::fluid_part::{FLOW_DIAGNOSTICS, FluidPart, binding_limit};
 use crate::fluid_solver::StepSummary;
 use crate::particle_part::{PARTICLE_DIAGNOSTICS, ParticlePart};
+use crate::run_control::{RunControl, RunEnd, Timings};
 use crate::{FluidModel, FluidSolver, Plan, RunError};
 use sluice_coupling::{Coupler, FluidView, NoCoupling};
 use sluice_dem::{SubCycling, World};
 use sluice_io::Scene;
-use sluice_io::checkpoint::Checkpoint;
+use sluice_io::checkpoint::{Checkpoint, CheckpointError};
 use sluice_io::output::{CsvSeries, OutputError};
 use sluice_vof::TimeStepControl;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Columns of the diagnostics CSV of a DEM-only run, with units.
 pub const DIAGNOSTICS: [(&str, &str); 7] = [
@@ -112,6 +118,8 @@ pub struct Simulation {
     resumed: Option<RunMeta>,
     /// The last step not shortened to meet an output time, and what set it.
     last_free: (f64, &'static str),
+    /// Where the wall time went.
+    timings: Timings,
 }
 
 /// A CSV series `name` in `output_dir`: opened anew (an earlier run's file removed), or
@@ -141,7 +149,7 @@ impl Simulation {
     /// the scene's output directory, relative to the scene file; an earlier run's series
     /// there is replaced.
     pub fn new(scene: Scene, origin: &str) -> Result<Simulation, RunError> {
-        Simulation::build(scene, origin, false)
+        Simulation::build(scene, origin, None)
     }
 
     /// Builds the run of `scene` continued from the checkpoint in its output directory
@@ -152,13 +160,36 @@ impl Simulation {
     /// not stopped; output and diagnostics rows written after the checkpoint's time are
     /// dropped and written again. The scene may change the end time and the output
     /// settings, not the kind of run, the grid, the interface scheme or the particle set
-    /// (an error names the mismatch). Every kind of run writes checkpoints: particles,
-    /// one fluid or two, and both coupled.
+    /// (an error names the mismatch); any other scene key that differs from the scene
+    /// the checkpoint records is refused with its name ([`crate::RESTART_MAY_CHANGE`]),
+    /// as are a checkpoint of another program version and an end time before the
+    /// checkpoint's. Every kind of run writes checkpoints: particles, one fluid or two,
+    /// and both coupled.
     pub fn restart(scene: Scene, origin: &str) -> Result<Simulation, RunError> {
-        Simulation::build(scene, origin, true)
+        let output_dir = scene.resolve_path(&scene.output.directory);
+        Simulation::build(
+            scene,
+            origin,
+            Some(crate::flow_checkpoint_path(&output_dir)),
+        )
     }
 
-    fn build(scene: Scene, origin: &str, restart: bool) -> Result<Simulation, RunError> {
+    /// [`Simulation::restart`] from the checkpoint file `checkpoint` instead of the one
+    /// in the output directory (later checkpoints are written to the output directory).
+    pub fn restart_from(
+        scene: Scene,
+        origin: &str,
+        checkpoint: &Path,
+    ) -> Result<Simulation, RunError> {
+        Simulation::build(scene, origin, Some(checkpoint.to_path_buf()))
+    }
+
+    fn build(
+        scene: Scene,
+        origin: &str,
+        restart_from: Option<PathBuf>,
+    ) -> Result<Simulation, RunError> {
+        let restart = restart_from.is_some();
         let plan = Plan::new(&scene, origin)?;
         let has_fluid = plan.fluid != FluidModel::None;
         if !has_fluid && plan.dem.is_none() {
@@ -171,15 +202,36 @@ impl Simulation {
             path: output_dir.clone(),
             source: e,
         })?;
+        crate::leftovers::remove_leftovers(&output_dir);
         let kind = RunKind::of(has_fluid, plan.dem.is_some());
-        let path = crate::flow_checkpoint_path(&output_dir);
+        let path = restart_from.unwrap_or_else(|| crate::flow_checkpoint_path(&output_dir));
         let loaded = if restart {
             let failed = |source| RunError::Checkpoint {
                 path: path.clone(),
                 source,
             };
+            if !path.is_file() {
+                return Err(RunError::NoCheckpoint { path });
+            }
             let c = Checkpoint::read(&path).map_err(failed)?;
             let meta = read_run(&c, kind).map_err(failed)?;
+            let record = read_scene(&c).map_err(failed)?;
+            if let Some(r) = &record
+                && r.version != VERSION
+            {
+                return Err(failed(CheckpointError::Record(format!(
+                    "written by sluice {}; this is sluice {VERSION}, whose restart is bit for bit only from its own checkpoints (run without --restart to start anew)",
+                    r.version
+                ))));
+            }
+            // Checked before any part restores itself (and trims its series to the
+            // checkpoint's time), so that a refused restart leaves every file as it was.
+            if let Some(r) = &record {
+                let keys = forbidden_changes(&r.json, &scene);
+                if !keys.is_empty() {
+                    return Err(RunError::SceneChanged { path, keys });
+                }
+            }
             // The run's time at the checkpoint: the fluid's, or a DEM-only run's clock.
             let time = if kind.has_fluid() {
                 c.real("time")
@@ -187,6 +239,15 @@ impl Simulation {
                 crate::checkpoint::particles::saved_time(&c)
             }
             .map_err(failed)?;
+            if scene.end_time < meta.output_time * (1.0 - 1e-12)
+                || (kind.has_fluid() && scene.end_time < time * (1.0 - 1e-12))
+            {
+                return Err(RunError::EndBeforeCheckpoint {
+                    end_time: scene.end_time,
+                    checkpoint_time: time,
+                    path: path.clone(),
+                });
+            }
             Some((c, meta, time))
         } else {
             None
@@ -267,6 +328,7 @@ impl Simulation {
             last_checkpoint: restored,
             resumed,
             last_free: (f64::NAN, "initial"),
+            timings: Timings::new(),
             scene,
             plan,
             output_dir,
@@ -316,9 +378,51 @@ impl Simulation {
         }
     }
 
+    /// The scene being run.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The last step not shortened to meet an output time (s) and what set it: a
+    /// limit's name as in [`Progress::limit`] (`"initial"` before the first step).
+    pub fn last_step(&self) -> (f64, &'static str) {
+        self.last_free
+    }
+
+    /// Relative change of the liquid volume since the start (`None` without a gas and a
+    /// liquid).
+    pub fn volume_drift(&self) -> Option<f64> {
+        self.fluid.as_ref().and_then(FluidPart::volume_drift)
+    }
+
+    /// Steps so far: the fluid's, or the DEM's in a DEM-only run.
+    pub fn steps(&self) -> u64 {
+        match (&self.fluid, &self.particles) {
+            (Some(f), _) => f.model().flow().steps(),
+            (None, Some(p)) => p.world().steps(),
+            (None, None) => 0,
+        }
+    }
+
+    /// Where this process's wall time went, and the range of its steps.
+    pub fn timings(&self) -> &Timings {
+        &self.timings
+    }
+
     /// Runs to the scene's end time, writing output at each interval (and at t = 0 and
     /// the end), calling `progress` after each output.
     pub fn run(&mut self, mut progress: impl FnMut(&Progress)) -> Result<(), RunError> {
+        self.run_with(RunControl::new().on_output(&mut progress))
+            .map(|_| ())
+    }
+
+    /// Runs to the scene's end time as [`Simulation::run`] does, steered by `control`:
+    /// its step callback after every step, its output callback after every output, and
+    /// when its stop flag is set, a checkpoint of the step just finished (whatever
+    /// `output.checkpoint_interval` says) and [`RunEnd::Stopped`]. Output stays at the
+    /// last output time; [`Simulation::restart`] continues from the checkpoint bit for
+    /// bit and writes the next output.
+    pub fn run_with(&mut self, mut control: RunControl<'_>) -> Result<RunEnd, RunError> {
         let start = Instant::now();
         let end = self.scene.end_time;
         let interval = self.scene.output.interval;
@@ -328,18 +432,19 @@ impl Simulation {
         // The output time the loop starts from.
         let start_output;
         if let Some(meta) = self.resumed.take() {
-            // Continuing a checkpoint, written at an output time: its output exists.
+            // Continuing a checkpoint, written at or after an output time: that output
+            // exists.
             self.control = TimeStepControl::new(self.scene.numerics.max_dt, 1.2)
                 .with_previous(meta.previous_dt);
             first = false;
             start_output = meta.output_time;
             k = (start_output / interval * (1.0 + 1e-12)).floor() as u64 + 1;
             if start_output >= end * (1.0 - 1e-12) {
-                return Ok(());
+                return Ok(RunEnd::Done);
             }
         } else {
             start_output = 0.0;
-            self.write_output(None)?;
+            self.timed_output(None)?;
             // The first step is the scene's initial step; later ones follow the limits.
             self.control = TimeStepControl::new(self.scene.numerics.max_dt.min(self.last_dt), 1.2);
             first = true;
@@ -365,16 +470,25 @@ impl Simulation {
                         dt = target - self.time();
                     } else {
                         self.last_free = (dt, binding_limit(&limits, dt, max_dt));
+                        self.timings.free_step(dt);
                     }
                     last = Some(self.advance(dt)?);
                     self.last_dt = dt;
+                    self.timings.steps += 1;
+                    control.step(self);
+                    // A step that reached the output time stops after its output.
+                    if control.stopping() && self.time() < target * (1.0 - 1e-12) {
+                        return self.stop();
+                    }
                 }
-            } else if let Some(p) = &mut self.particles {
+            } else if self.particles.is_some() {
                 // Step until the DEM time reaches the output time to within half a step.
-                let world = p.world_mut();
-                let dt = world.time_step();
+                let dt = self.dem().expect("particles").time_step();
                 self.last_free = (dt, "DEM");
-                while world.time() < target - 0.5 * dt {
+                self.timings.free_step(dt);
+                while self.time() < target - 0.5 * dt {
+                    let t0 = Instant::now();
+                    let world = self.particles.as_mut().expect("particles").world_mut();
                     if let Err(e) = world.step() {
                         return Err(RunError::dem_stopped(
                             world,
@@ -383,62 +497,110 @@ impl Simulation {
                             e,
                         ));
                     }
+                    self.timings.dem += t0.elapsed();
+                    self.timings.steps += 1;
+                    control.step(self);
+                    if control.stopping() && self.time() < target - 0.5 * dt {
+                        return self.stop();
+                    }
                 }
             }
             if let Some(p) = &self.particles {
                 p.check_inside(self.last_output, self.last_checkpoint)?;
             }
-            let max_speed = self.write_output(last)?;
-            if let (Some(every), Some(next)) = (self.checkpoint_every, next_checkpoint)
-                && (target >= next * (1.0 - 1e-12) || target >= end)
-            {
+            let max_speed = self.timed_output(last)?;
+            // Asked to stop in the step that reached this output: the checkpoint of it.
+            let stopping = control.stopping() && target < end;
+            let due = next_checkpoint.is_some_and(|n| target >= n * (1.0 - 1e-12) || target >= end);
+            if due || stopping {
                 self.write_checkpoint(target)?;
-                next_checkpoint = Some(after(target, every));
             }
-            progress(&Progress {
-                time: self.time(),
-                end_time: end,
-                steps: match (&self.fluid, &self.particles) {
-                    (Some(f), _) => f.model().flow().steps(),
-                    (None, Some(p)) => p.world().steps(),
-                    (None, None) => 0,
-                },
-                dt: self.last_free.0,
-                limit: self.last_free.1,
-                max_speed,
-                volume_drift: self.fluid.as_ref().and_then(FluidPart::volume_drift),
-                particles: self.particles.as_ref().map(|p| {
-                    let w = p.world();
-                    ParticleProgress {
-                        dem_steps: w.steps(),
-                        kinetic_energy_per_particle: w.kinetic_energy_per_particle(),
-                        max_speed: w
-                            .particles()
-                            .velocities()
-                            .iter()
-                            .map(|v| v.norm())
-                            .fold(0.0, f64::max),
-                    }
-                }),
-                wall_s: start.elapsed().as_secs_f64(),
-            });
+            if due {
+                next_checkpoint = self.checkpoint_every.map(|e| after(target, e));
+            }
+            control.output(&self.progress(max_speed, start.elapsed()));
             if target >= end {
-                return Ok(());
+                return Ok(RunEnd::Done);
+            }
+            if stopping {
+                return Ok(RunEnd::Stopped {
+                    time: self.time(),
+                    checkpoint: crate::flow_checkpoint_path(&self.output_dir),
+                });
             }
             k += 1;
+        }
+    }
+
+    /// Ends a run asked to stop: a checkpoint of the step just taken, after the last
+    /// output (whose time the restart continues from).
+    fn stop(&mut self) -> Result<RunEnd, RunError> {
+        if let Some(p) = &self.particles {
+            p.check_inside(self.last_output, self.last_checkpoint)?;
+        }
+        self.write_checkpoint(self.last_output)?;
+        Ok(RunEnd::Stopped {
+            time: self.time(),
+            checkpoint: crate::flow_checkpoint_path(&self.output_dir),
+        })
+    }
+
+    /// [`Simulation::write_output`], its wall time added to the output's.
+    fn timed_output(&mut self, info: Option<StepSummary>) -> Result<f64, RunError> {
+        let t0 = Instant::now();
+        let speed = self.write_output(info);
+        self.timings.output += t0.elapsed();
+        speed
+    }
+
+    /// The progress of the run after an output, `wall` into it.
+    fn progress(&self, max_speed: f64, wall: Duration) -> Progress {
+        Progress {
+            time: self.time(),
+            end_time: self.scene.end_time,
+            steps: self.steps(),
+            dt: self.last_free.0,
+            limit: self.last_free.1,
+            max_speed,
+            volume_drift: self.volume_drift(),
+            particles: self.particles.as_ref().map(|p| {
+                let w = p.world();
+                ParticleProgress {
+                    dem_steps: w.steps(),
+                    kinetic_energy_per_particle: w.kinetic_energy_per_particle(),
+                    max_speed: w
+                        .particles()
+                        .velocities()
+                        .iter()
+                        .map(|v| v.norm())
+                        .fold(0.0, f64::max),
+                }
+            }),
+            wall_s: wall.as_secs_f64(),
         }
     }
 
     /// One step of `dt` seconds of a run with a fluid, in the order of the module docs.
     fn advance(&mut self, dt: f64) -> Result<StepSummary, RunError> {
         let fluid = self.fluid.as_mut().expect("a run with a fluid");
+        let times = &mut self.timings;
+        let mut clock = Instant::now();
+        // The wall time since the last lap, added to `into`.
+        let mut lap = |into: &mut Duration| {
+            let now = Instant::now();
+            *into += now - clock;
+            clock = now;
+        };
         if let Some(p) = &self.particles {
             let view = fluid_view(fluid.model());
             self.coupler
                 .to_fluid(p.world(), view, dt)
                 .map_err(|e| coupling_failed(fluid, self.last_output, self.last_checkpoint, e))?;
+            lap(&mut times.coupling);
         }
-        let summary = match fluid.model_mut().step(dt, &self.coupler.forcing()) {
+        let step = fluid.model_mut().step(dt, &self.coupler.forcing());
+        lap(&mut times.fluid);
+        let summary = match step {
             Ok(s) => s,
             Err(e) => {
                 fluid.write_residuals(&e);
@@ -457,11 +619,13 @@ impl Simulation {
             self.coupler
                 .to_particles(fluid_view(fluid.model()), world, dt)
                 .map_err(fail)?;
+            lap(&mut times.coupling);
             let (last_output, last_checkpoint) = (self.last_output, self.last_checkpoint);
-            if let Err(e) = world
+            let stepped = world
                 .set_time_step(dt, SubCycling::Allow)
-                .and_then(|_| world.step())
-            {
+                .and_then(|_| world.step());
+            lap(&mut times.dem);
+            if let Err(e) = stepped {
                 return Err(RunError::dem_stopped(
                     world,
                     last_output,
@@ -470,6 +634,7 @@ impl Simulation {
                 ));
             }
             self.coupler.after_particles(world, dt).map_err(fail)?;
+            lap(&mut times.coupling);
         }
         Ok(summary)
     }
@@ -488,6 +653,7 @@ impl Simulation {
                 previous_dt: self.control.previous(),
             },
         );
+        set_scene(&mut c, &self.scene);
         if let Some(f) = &self.fluid {
             f.checkpoint_into(&mut c);
         }
@@ -498,8 +664,10 @@ impl Simulation {
             set_coupler(&mut c, &self.coupler.state());
         }
         let path = crate::flow_checkpoint_path(&self.output_dir);
+        let t0 = Instant::now();
         c.write(&path)
             .map_err(|source| RunError::Checkpoint { path, source })?;
+        self.timings.output += t0.elapsed();
         self.last_checkpoint = Some(self.time());
         Ok(())
     }

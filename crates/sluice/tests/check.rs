@@ -56,9 +56,10 @@ fn rejects_every_bad_scene_with_the_scene_error() {
             .arg(&f)
             .output()
             .unwrap();
+        // A scene error is a usage error: exit code 2, as `sluice --help` documents.
         assert_eq!(
             out.status.code(),
-            Some(1),
+            Some(2),
             "{} must be rejected",
             f.display()
         );
@@ -99,7 +100,7 @@ fn usage_errors_exit_2() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown command 'frobnicate'"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unrecognized subcommand 'frobnicate'"));
 }
 
 fn plan(text: &str) -> sluice::Plan {

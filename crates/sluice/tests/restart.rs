@@ -5,8 +5,10 @@
 //! because the restarted run takes the same operations in the same order (so the
 //! comparison is exact, not within a tolerance); output written after the checkpoint (a
 //! run that died before its next one) is dropped and written again; a missing or
-//! mismatched checkpoint (grid, kind of run, particle set, a torn file) is refused with
-//! its path and the reason.
+//! mismatched checkpoint (grid, kind of run, particle set, any scene key a restart may
+//! not change, a torn file) is refused with its path and the reason, before any file is
+//! touched; a run stopped through its `RunControl` between outputs continues bit for
+//! bit.
 
 use sluice::io::Scene;
 use sluice::{RunError, Simulation, flow_checkpoint_path};
@@ -132,7 +134,9 @@ fn a_missing_or_mismatched_checkpoint_is_refused_with_its_path() {
         .expect("no checkpoint yet");
     let msg = err.to_string();
     assert!(
-        matches!(err, RunError::Checkpoint { .. }) && msg.contains("checkpoint/flow.ckpt"),
+        matches!(err, RunError::NoCheckpoint { .. })
+            && msg.contains("checkpoint/flow.ckpt")
+            && msg.contains("run without --restart"),
         "{msg}"
     );
     Simulation::new(dam(&dir, 0.02, 24), "scene.ron")
@@ -143,10 +147,7 @@ fn a_missing_or_mismatched_checkpoint_is_refused_with_its_path() {
         .err()
         .expect("another grid")
         .to_string();
-    assert!(
-        msg.contains("written for a grid of [24, 1, 12] cells; the scene has [20, 1, 12]"),
-        "{msg}"
-    );
+    assert!(msg.contains("domain.cells[0] changed"), "{msg}");
     // A checkpoint of format 1 (fluid runs only, before particles had checkpoints) is
     // read as a fluid run; one of an unknown format is refused.
     let ckpt = flow_checkpoint_path(&dir.join("out"));
@@ -407,9 +408,11 @@ fn a_checkpoint_of_another_kind_of_run_or_particle_set_is_refused() {
         .err()
         .expect("another particle count")
         .to_string();
+    // The scene the checkpoint records names the key (the particle records, checked
+    // for checkpoints without one, would say 20 particles against 19).
     assert!(
         msg.contains("checkpoint/flow.ckpt")
-            && msg.contains("written for 20 particles; the scene has 19"),
+            && msg.contains("particles[0].Insert.amount.Count changed"),
         "{msg}"
     );
     let msg = Simulation::restart(
@@ -419,10 +422,7 @@ fn a_checkpoint_of_another_kind_of_run_or_particle_set_is_refused() {
     .err()
     .expect("another scheme")
     .to_string();
-    assert!(
-        msg.contains("written by the geometric model; the scene asks for the algebraic model"),
-        "{msg}"
-    );
+    assert!(msg.contains("numerics.interface"), "{msg}");
     // The coupled checkpoint under a DEM-only scene of the same output directory.
     let msg = Simulation::restart(bed(&dir, 20, 0.04), "scene.ron")
         .err()
@@ -434,5 +434,108 @@ fn a_checkpoint_of_another_kind_of_run_or_particle_set_is_refused() {
         ),
         "{msg}"
     );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A coupled run (beads into water under air) asked to stop through `RunControl` in the
+/// middle of an output interval writes a checkpoint of that step, and the run restarted
+/// from it ends bit for bit as one that never stopped, with the same diagnostics and
+/// series: the stop flag is how the `sluice` program stops on SIGINT and SIGTERM.
+#[test]
+fn a_coupled_run_stopped_between_outputs_continues_bit_for_bit() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let interface = Some("Algebraic(c_gamma: 1.0)");
+    let whole_dir = scene_dir("stop-whole");
+    let mut whole = Simulation::new(beads(&whole_dir, interface, 20, 0.04), "scene.ron").unwrap();
+    whole.run(|_| {}).unwrap();
+
+    let dir = scene_dir("stop-broken");
+    let mut first = Simulation::new(beads(&dir, interface, 20, 0.04), "scene.ron").unwrap();
+    let stop = AtomicBool::new(false);
+    // Asked to stop at the first step past 0.013 s: between the outputs of 0.01 and
+    // 0.02 s, and before the first checkpoint (0.02 s).
+    let mut on_step = |s: &Simulation| {
+        if s.time() > 0.013 {
+            stop.store(true, Ordering::Relaxed);
+        }
+    };
+    let end = first
+        .run_with(
+            sluice::RunControl::new()
+                .stop_when(&stop)
+                .on_step(&mut on_step),
+        )
+        .unwrap();
+    let sluice::RunEnd::Stopped { time, checkpoint } = end else {
+        panic!("{end:?}");
+    };
+    assert!(time > 0.013 && time < 0.02, "stopped at {time} s");
+    assert_eq!(checkpoint, flow_checkpoint_path(&dir.join("out")));
+    assert_eq!(first.last_checkpoint(), Some(time));
+    let mut resumed = Simulation::restart(beads(&dir, interface, 20, 0.04), "scene.ron").unwrap();
+    assert_eq!(
+        resumed.run_with(sluice::RunControl::new()).unwrap(),
+        sluice::RunEnd::Done
+    );
+    same_bits(
+        &coupled_bits(&resumed),
+        &coupled_bits(&whole),
+        "final state",
+    );
+    let files = ["diagnostics.csv", "fields.pvd", "particles.pvd"];
+    assert_eq!(outputs(&dir, &files), outputs(&whole_dir, &files));
+    // The restarted run took only the steps after the checkpoint.
+    assert!(resumed.timings().steps < whole.timings().steps);
+    std::fs::remove_dir_all(&whole_dir).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A restart under a scene whose physics changed (another liquid density, a larger
+/// domain on the same cells, another field list) is refused naming each key; a longer
+/// end time and other output intervals are changes a restart may make.
+#[test]
+fn a_restart_under_a_changed_scene_names_the_keys_that_differ() {
+    let dir = scene_dir("changed");
+    Simulation::new(dam(&dir, 0.04, 24), "scene.ron")
+        .unwrap()
+        .run(|_| {})
+        .unwrap();
+    // The scene of the first run with its end time raised, and `from` replaced by `to`.
+    let changed = |from: &str, to: &str| {
+        dam(&dir, 0.06, 24);
+        let text = std::fs::read_to_string(dir.join("scene.ron")).unwrap();
+        assert!(text.contains(from), "{from}");
+        std::fs::write(dir.join("scene.ron"), text.replace(from, to)).unwrap();
+        let scene = sluice::io::load_scene(dir.join("scene.ron")).unwrap();
+        Simulation::restart(scene, "scene.ron")
+    };
+    let before = std::fs::read(dir.join("out/diagnostics.csv")).unwrap();
+    for (from, to, key) in [
+        (
+            "density: 998.2",
+            "density: 13534.0",
+            "fluids.liquid.density",
+        ),
+        (
+            "size: (0.1, 0.005, 0.05)",
+            "size: (0.2, 0.01, 0.1)",
+            "domain.size[0]",
+        ),
+        ("Velocity, Pressure]", "Velocity]", "output.fields[2]"),
+    ] {
+        let err = changed(from, to).err().expect(key);
+        let msg = err.to_string();
+        assert!(
+            matches!(err, RunError::SceneChanged { .. }) && msg.contains(key),
+            "{key}: {msg}"
+        );
+    }
+    // Refused before any series is touched.
+    assert_eq!(
+        std::fs::read(dir.join("out/diagnostics.csv")).unwrap(),
+        before
+    );
+    let ok = changed("interval: 0.02", "interval: 0.01").expect("output interval");
+    assert_eq!(ok.last_checkpoint(), Some(0.04));
     std::fs::remove_dir_all(&dir).unwrap();
 }

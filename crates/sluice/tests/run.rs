@@ -338,7 +338,7 @@ fn a_single_fluid_channel_develops_the_poiseuille_profile() {
     assert_eq!(resumed.steps, whole.steps);
     assert_eq!(resumed.velocity.x.data(), whole.velocity.x.data());
     assert_eq!(resumed.pressure.data(), whole.pressure.data());
-    // The same checkpoint under a scene with a gas as well: refused, naming both models.
+    // The same checkpoint under a scene with a gas as well: refused.
     let two = text(5.0).replace(
         "fluids: (liquid:",
         "fluids: (gas: (density: 1.2, viscosity: 1.8e-5), liquid:",
@@ -347,8 +347,9 @@ fn a_single_fluid_channel_develops_the_poiseuille_profile() {
         .err()
         .expect("another model")
         .to_string();
+    // The scene the checkpoint records names the keys of the gas.
     assert!(
-        msg.contains("written by the single-phase model; the scene asks for the algebraic model"),
+        msg.contains("fluids.gas.density") && msg.contains("fluids.gas.viscosity"),
         "{msg}"
     );
     std::fs::remove_dir_all(&dir).unwrap();

@@ -12,7 +12,21 @@ use super::OutputError;
 pub struct CsvSeries {
     path: PathBuf,
     file: File,
-    columns: usize,
+    /// Per column, whether it is dimensionless (unit `"1"`): its whole values are
+    /// counts (steps, iterations, contacts), written without a fraction.
+    dimensionless: Vec<bool>,
+}
+
+/// The largest integer every smaller one of which an f64 holds exactly (2⁵³).
+const EXACT_INTEGERS: f64 = 9_007_199_254_740_992.0;
+
+/// `v` in its shortest round-trip form, or as an integer when `count` and it is whole.
+fn cell(v: f64, count: bool) -> String {
+    if count && v.fract() == 0.0 && v.abs() <= EXACT_INTEGERS {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:?}")
+    }
 }
 
 fn header_line(columns: &[(&str, &str)]) -> String {
@@ -73,7 +87,7 @@ impl CsvSeries {
         Ok(CsvSeries {
             path,
             file,
-            columns: columns.len(),
+            dimensionless: columns.iter().map(|c| c.1 == "1").collect(),
         })
     }
 
@@ -130,21 +144,24 @@ impl CsvSeries {
     }
 
     /// Appends one row (one value per column, in the header's order) and flushes it.
-    /// Values are written in Rust's shortest round-trip form, so they read back exactly.
+    /// Values are written in Rust's shortest round-trip form, so they read back exactly;
+    /// a whole value of a dimensionless column (unit `"1"`: a count of steps, iterations
+    /// or contacts) is written as an integer (`2515`, not `2515.0`).
     pub fn append(&mut self, row: &[f64]) -> Result<(), OutputError> {
-        if row.len() != self.columns {
+        if row.len() != self.dimensionless.len() {
             return Err(OutputError::Csv {
                 path: self.path.clone(),
                 message: format!(
                     "a row of {} values; expected {} (one per column)",
                     row.len(),
-                    self.columns
+                    self.dimensionless.len()
                 ),
             });
         }
         let mut line = row
             .iter()
-            .map(|v| format!("{v:?}"))
+            .zip(&self.dimensionless)
+            .map(|(&v, &count)| cell(v, count))
             .collect::<Vec<_>>()
             .join(",");
         line.push('\n');
@@ -179,4 +196,22 @@ pub fn read_csv(path: impl AsRef<Path>) -> Result<(Vec<String>, Vec<Vec<f64>>), 
         rows.push(row);
     }
     Ok((header, rows))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_are_written_as_integers_and_other_values_round_trip() {
+        assert_eq!(cell(2515.0, true), "2515");
+        assert_eq!(cell(0.0, true), "0");
+        assert_eq!(cell(0.5, true), "0.5");
+        assert_eq!(cell(2515.0, false), "2515.0");
+        // Past 2⁵³ not every integer is an f64: the float form keeps the exact value.
+        assert_eq!(cell(1e300, true), format!("{:?}", 1e300));
+        for v in [0.1, 1.0 / 3.0, -2.5e-17] {
+            assert_eq!(cell(v, true).parse::<f64>().unwrap(), v);
+        }
+    }
 }

@@ -71,7 +71,8 @@ fn default_fields() -> Vec<FieldName> {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Output {
-    /// Output directory; relative to the working directory. Default `"output"`.
+    /// Output directory; a relative path is relative to the directory of the scene
+    /// file ([`crate::Scene::resolve_path`]). Default `"output"`.
     #[serde(default = "default_dir")]
     pub directory: String,
     /// Simulated time between outputs (s). Default 0.01.
