@@ -322,7 +322,12 @@ pub fn coupler(
             sluice_io::scene::Direction::OneWay => Direction::OneWay,
         },
         wet_collisions: on("wet collisions").then(sluice_dem::WetCollisions::legendre_2006),
-        drag_treatment: sluice_coupling::DragTreatment::SemiImplicit,
+        drag_treatment: match c.drag_treatment {
+            sluice_io::scene::DragTreatment::SemiImplicit => {
+                sluice_coupling::DragTreatment::SemiImplicit
+            }
+            sluice_io::scene::DragTreatment::Explicit => sluice_coupling::DragTreatment::Explicit,
+        },
     };
     let model = fluid.model();
     let view = FluidView {

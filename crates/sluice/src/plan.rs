@@ -61,6 +61,8 @@ pub struct DemModel {
 pub struct CouplingModel {
     /// Drag law name.
     pub drag: String,
+    /// How the drag is advanced: `SemiImplicit` or `Explicit`.
+    pub drag_treatment: String,
     /// `TwoWay` or `OneWay`.
     pub direction: String,
     /// The volume-averaged formulation, `A` or `B` (Zhou et al. 2010).
@@ -229,6 +231,7 @@ impl Plan {
             let c = &scene.coupling;
             CouplingModel {
                 drag: format!("{:?}", c.drag),
+                drag_treatment: format!("{:?}", c.drag_treatment),
                 direction: format!("{:?}", c.direction),
                 formulation: format!("{:?}", c.formulation),
                 forces: crate::forces::coupling_forces(scene),
@@ -354,8 +357,8 @@ impl fmt::Display for Plan {
         if let Some(c) = &self.coupling {
             writeln!(
                 f,
-                "  coupling  {}, model {}; drag {}; void fraction {}",
-                c.direction, c.formulation, c.drag, c.void_fraction
+                "  coupling  {}, model {}; drag {} ({}); void fraction {}",
+                c.direction, c.formulation, c.drag, c.drag_treatment, c.void_fraction
             )?;
             for force in &c.forces {
                 writeln!(

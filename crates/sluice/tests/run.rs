@@ -406,6 +406,28 @@ fn a_coupled_scene_runs_and_writes_fluid_particles_and_void_fraction() {
 }
 
 #[test]
+fn the_drag_treatment_key_acts() {
+    // The explicit drag holds the start-of-step force over the fluid step, the
+    // semi-implicit one relaxes it inside: the beads' speeds differ after 0.04 s of
+    // falling through the surface (their relaxation time, ~10 ms, is 50 fluid steps),
+    // and the plan names the choice.
+    let dir = scene_dir("drag-treatment");
+    let mut speeds = Vec::new();
+    for key in ["", "coupling: (drag_treatment: Explicit),"] {
+        let text = beads_in_water(key).replace("end_time: 0.1", "end_time: 0.04");
+        let mut sim = Simulation::new(load(&dir, &text), "scene.ron").unwrap();
+        let treatment = if key.is_empty() { "SemiImplicit" } else { "Explicit" };
+        assert!(sim.plan().to_string().contains(&format!("({treatment})")));
+        let mut last = None;
+        sim.run(|p| last = Some(*p)).unwrap();
+        speeds.push(last.expect("progress").particles.expect("beads").max_speed);
+        std::fs::remove_dir_all(dir.join("out")).unwrap();
+    }
+    assert_ne!(speeds[0], speeds[1], "{speeds:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn coupling_choices_the_scene_cannot_use_are_refused_with_the_key() {
     let dir = scene_dir("coupling-refused");
     let centroid = beads_in_water("coupling: (void_fraction: Centroid),").replace(

@@ -89,6 +89,20 @@ pub enum Direction {
     OneWay,
 }
 
+/// How the drag is advanced in time in each fluid step and its DEM sub-steps.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum DragTreatment {
+    /// Implicit in each DEM half kick and on the fluid's momentum diagonal (the
+    /// coefficient K): stable for any step, whatever the particles' relaxation time
+    /// m_eff/c_p. The default.
+    #[default]
+    SemiImplicit,
+    /// The drag c_p (u_f − v_p) of the start of the fluid step held constant over it on
+    /// both sides (forward Euler, as many CFD–DEM codes do): unstable for a fluid step
+    /// above 2 m_eff/c_p, so only for comparing with such codes.
+    Explicit,
+}
+
 /// The floor ε_min of the void fraction by default. Random close packing of equal
 /// spheres leaves ε ≈ 0.36 (Scott & Kilgour 1969, J. Phys. D 2:863), so a floor of 0.3
 /// never clamps a physical packing of equal spheres; it keeps the drag laws, which grow
@@ -128,6 +142,8 @@ pub struct Coupling {
     /// fluid around each particle. Needs a contact law with a dashpot. Default `false`
     /// (the dry restitution of the materials).
     pub wet_collisions: bool,
+    /// How the drag is advanced in time. Default `SemiImplicit`.
+    pub drag_treatment: DragTreatment,
 }
 
 impl Default for Coupling {
@@ -142,6 +158,7 @@ impl Default for Coupling {
             void_fraction: VoidFractionMethod::default(),
             min_void_fraction: DEFAULT_MIN_VOID_FRACTION,
             wet_collisions: false,
+            drag_treatment: DragTreatment::SemiImplicit,
         }
     }
 }
@@ -185,5 +202,24 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("wet_collisions"), "{err}");
+    }
+
+    #[test]
+    fn drag_treatment_is_semi_implicit_by_default_and_names_a_bad_value() {
+        use crate::scene::DragTreatment;
+        let plain = parse_scene(&format!("({BOX})"), "a").unwrap();
+        assert_eq!(plain.coupling.drag_treatment, DragTreatment::SemiImplicit);
+        let on = parse_scene(
+            &format!("({BOX}, coupling: (drag_treatment: Explicit))"),
+            "b",
+        );
+        assert_eq!(on.unwrap().coupling.drag_treatment, DragTreatment::Explicit);
+        let err = parse_scene(
+            &format!("({BOX}, coupling: (drag_treatment: Implicit))"),
+            "c",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(err.contains("Implicit"), "{err}");
     }
 }

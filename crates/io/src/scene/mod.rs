@@ -23,7 +23,7 @@ use sluice_mesh::{Boundaries, Grid, Patch, Side};
 
 pub use boundary::{BoundaryKind, BoundarySpec, ContactAngles, PatchSpec, SideName, Speed};
 pub use coupling::{
-    Coupling, DEFAULT_MIN_VOID_FRACTION, Direction, DragLaw, Formulation, Switch,
+    Coupling, DEFAULT_MIN_VOID_FRACTION, Direction, DragLaw, DragTreatment, Formulation, Switch,
     VoidFractionMethod,
 };
 pub use domain::Domain;
