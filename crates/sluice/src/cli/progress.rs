@@ -78,8 +78,8 @@ impl Reporter {
         }
     }
 
-    /// After each step: redraws when its period has passed; in line mode also when the
-    /// run enters another output interval.
+    /// After each step: draws at the first step, then when its period has passed; in
+    /// line mode also when the run enters another output interval.
     pub fn step(&mut self, sim: &Simulation) {
         let every = match self.sink {
             Sink::Bar(_) => BAR_EVERY,
@@ -88,7 +88,7 @@ impl Reporter {
         };
         let interval = (sim.time() / sim.scene().output.interval * (1.0 + 1e-12)) as u64;
         let crossed = matches!(self.sink, Sink::Lines) && self.interval != Some(interval);
-        if crossed || self.last_draw.elapsed() >= every {
+        if crossed || self.recent.is_empty() || self.last_draw.elapsed() >= every {
             self.interval = Some(interval);
             self.draw(sim);
         }
