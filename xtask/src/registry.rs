@@ -159,5 +159,6 @@ pub fn all_cases() -> Vec<Case> {
     cases.extend(crate::cases::coupling_settling::cases());
     cases.extend(crate::cases::coupling_stability::cases());
     cases.extend(crate::cases::coupling_wet::cases());
+    cases.extend(crate::cases::case_collision::cases());
     cases
 }

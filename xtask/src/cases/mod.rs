@@ -1,5 +1,6 @@
 //! The cases and benchmarks, one module per crate.
 
+pub mod case_collision;
 pub mod coupling;
 pub mod coupling_bench;
 pub mod coupling_fluidization;
