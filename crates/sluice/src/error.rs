@@ -66,6 +66,30 @@ pub enum RunError {
         /// What the solver said.
         source: sluice_vof::FlowError,
     },
+    /// The flow went unstable: a face speed far above any the scene can make
+    /// ([`crate::speed_bound`]).
+    #[error(
+        "flow went unstable at t = {time:.6} s after {step} steps: the largest speed {speed:.3e} m/s is above {factor} times the fastest the scene can make ({physical:.3} m/s: free fall over the domain, the fastest inlet and the capillary speed of a cell), with a step of {dt:.3e} s; the last good output is at t = {last_output:.6} s{}",
+        checkpoint_note(*.last_checkpoint)
+    )]
+    Unstable {
+        /// Time (s).
+        time: f64,
+        /// Steps done.
+        step: u64,
+        /// The largest face speed after the step (m/s).
+        speed: f64,
+        /// The scene's largest physical speed (m/s).
+        physical: f64,
+        /// The factor of `physical` the run may reach.
+        factor: f64,
+        /// The step that made it (s).
+        dt: f64,
+        /// Time of the last output written (s; NaN before the first).
+        last_output: f64,
+        /// Time of the last checkpoint (s), if the run writes them.
+        last_checkpoint: Option<f64>,
+    },
     /// A checkpoint could not be written, read or used.
     #[error("checkpoint {}: {source}", path.display())]
     Checkpoint {

@@ -20,6 +20,8 @@ pub struct StepSummary {
     pub pressure_residual: f64,
     /// How far γ left [0, 1] after transport (0 for one fluid).
     pub gamma_overshoot: f64,
+    /// Largest face speed after the step (m/s).
+    pub max_speed: f64,
 }
 
 /// One fluid or two.
@@ -77,6 +79,7 @@ impl FluidSolver {
                     pressure_iterations: i.pressure.iterations,
                     pressure_residual: i.pressure.residual,
                     gamma_overshoot: 0.0,
+                    max_speed: i.max_speed,
                 }
             }
             FluidSolver::TwoPhase(m) => {
@@ -85,6 +88,7 @@ impl FluidSolver {
                     pressure_iterations: i.flow.pressure.iterations,
                     pressure_residual: i.flow.pressure.residual,
                     gamma_overshoot: (-i.interface.min).max(i.interface.max - 1.0).max(0.0),
+                    max_speed: i.flow.max_speed,
                 }
             }
         })

@@ -30,6 +30,7 @@ mod particle_part;
 mod plan;
 mod run_control;
 mod simulation;
+pub mod speed_bound;
 
 pub use checkpoint::flow_checkpoint_path;
 pub use checkpoint::info::CheckpointInfo;

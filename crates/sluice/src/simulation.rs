@@ -120,6 +120,9 @@ pub struct Simulation {
     last_free: (f64, &'static str),
     /// Where the wall time went.
     timings: Timings,
+    /// The scene's largest physical fluid speed (m/s; 0 without a fluid): a run whose
+    /// speed passes [`crate::speed_bound::UNSTABLE_FACTOR`] times it stops.
+    physical_speed: f64,
 }
 
 /// A CSV series `name` in `output_dir`: opened anew (an earlier run's file removed), or
@@ -320,7 +323,11 @@ impl Simulation {
         )?;
         let restored = restore.map(|r| r.keep_until);
         let resumed = loaded.as_ref().map(|(_, meta, _)| *meta);
+        let physical_speed = fluid.as_ref().map_or(0.0, |f| {
+            crate::speed_bound::physical_speed(&scene, f.model().flow().boundaries())
+        });
         Ok(Simulation {
+            physical_speed,
             control: TimeStepControl::new(scene.numerics.max_dt, 1.2),
             last_dt: scene.numerics.initial_dt,
             checkpoint_every: scene.output.checkpoint_interval,
@@ -601,6 +608,18 @@ impl Simulation {
         let step = fluid.model_mut().step(dt, &self.coupler.forcing());
         lap(&mut times.fluid);
         let summary = match step {
+            Ok(s) if s.max_speed > crate::speed_bound::UNSTABLE_FACTOR * self.physical_speed => {
+                return Err(RunError::Unstable {
+                    time: fluid.model().time(),
+                    step: fluid.model().flow().steps(),
+                    speed: s.max_speed,
+                    physical: self.physical_speed,
+                    factor: crate::speed_bound::UNSTABLE_FACTOR,
+                    dt,
+                    last_output: self.last_output,
+                    last_checkpoint: self.last_checkpoint,
+                });
+            }
             Ok(s) => s,
             Err(e) => {
                 fluid.write_residuals(&e);
