@@ -416,7 +416,11 @@ fn the_drag_treatment_key_acts() {
     for key in ["", "coupling: (drag_treatment: Explicit),"] {
         let text = beads_in_water(key).replace("end_time: 0.1", "end_time: 0.04");
         let mut sim = Simulation::new(load(&dir, &text), "scene.ron").unwrap();
-        let treatment = if key.is_empty() { "SemiImplicit" } else { "Explicit" };
+        let treatment = if key.is_empty() {
+            "SemiImplicit"
+        } else {
+            "Explicit"
+        };
         assert!(sim.plan().to_string().contains(&format!("({treatment})")));
         let mut last = None;
         sim.run(|p| last = Some(*p)).unwrap();
