@@ -29,8 +29,7 @@ use sluice::coupling::{
     step_two_phase,
 };
 use sluice::dem::{
-    ContactLaw, Material, MaterialTable, ParticleSpec, Vec3, Wall, WetCollisions, World,
-    WorldParams,
+    ContactLaw, MaterialTable, ParticleSpec, Vec3, Wall, WetCollisions, World, WorldParams,
 };
 use sluice::io::scene::{InterfaceScheme, ParticleSet};
 use sluice::vof::{
@@ -95,15 +94,7 @@ fn main() -> Result<(), Box<dyn Error>> {
 
     // The beads: the scene's glass, Hertz–Mindlin contacts, a glass wall on each face of
     // the box, the two listed beads (A first).
-    let m = &scene.materials[0];
-    let glass = Material {
-        youngs_modulus: m.youngs_modulus,
-        poisson_ratio: m.poisson_ratio,
-        density: m.density,
-        restitution: m.restitution,
-        sliding_friction: m.sliding_friction,
-        rolling_friction: m.rolling_friction,
-    };
+    let glass = sluice::material(&scene.materials[0]);
     let law = ContactLaw::hertz_mindlin();
     let table = MaterialTable::new(vec![glass], law.damping)?;
     let world_params = WorldParams {
@@ -139,7 +130,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     };
     let mut coupler = UnresolvedCoupler::new(
         CouplingParams {
-            drag: drag_law(scene.coupling.drag),
+            drag: sluice::drag_law(scene.coupling.drag),
             void_fraction: VoidFractionMethod::ExactOverlap,
             min_void_fraction: scene.coupling.min_void_fraction,
             forces: Forces::default(),
@@ -273,20 +264,5 @@ fn unbuilt(scene: &sluice::io::Scene) -> Result<(), String> {
             "{key} = {value}: this example builds only {expected}; run the scene with `sluice run`"
         )),
         None => Ok(()),
-    }
-}
-
-/// The coupling's drag law of the scene's `coupling.drag`.
-fn drag_law(law: sluice::io::scene::DragLaw) -> Box<dyn sluice::coupling::drag::DragLaw> {
-    use sluice::coupling::drag as d;
-    use sluice::io::scene::DragLaw as S;
-    match law {
-        S::DuPlessisMasliyah => Box::new(d::DuPlessisMasliyah),
-        S::SchillerNaumann => Box::new(d::SchillerNaumann),
-        S::WenYu => Box::new(d::WenYu),
-        S::GidaspowErgunWenYu => Box::new(d::GidaspowErgunWenYu),
-        S::DiFelice => Box::new(d::DiFelice),
-        S::Beetstra => Box::new(d::Beetstra),
-        S::DuPlessisMasliyahWenYu => Box::new(d::DuPlessisMasliyahWenYu),
     }
 }

@@ -14,24 +14,28 @@ use sluice_mesh::{PatchKind, Side};
 /// Draws per particle that random insertion may spend before it gives up.
 const INSERT_ATTEMPTS_PER_PARTICLE: usize = 2_000;
 
+/// The DEM material of a scene material: the same properties, one to one.
+pub fn material(m: &sluice_io::scene::Material) -> Material {
+    Material {
+        youngs_modulus: m.youngs_modulus,
+        poisson_ratio: m.poisson_ratio,
+        density: m.density,
+        restitution: m.restitution,
+        sliding_friction: m.sliding_friction,
+        rolling_friction: m.rolling_friction,
+    }
+}
+
 /// The DEM world of a scene: Hertz–Mindlin contacts (with rolling resistance where a
 /// material has rolling friction), the scene's materials, a plane wall on every side
 /// of the domain that is a wall for the fluid (its material is the first material of
 /// the scene: scenes do not yet name wall materials), and the particles of every set.
+///
+/// For a world of one's own, [`material`] and [`drag_law`] turn the scene's materials and
+/// drag law into the crates' types.
 pub fn dem_world(scene: &Scene) -> Result<World, RunError> {
     let law = ContactLaw::hertz_mindlin();
-    let materials: Vec<Material> = scene
-        .materials
-        .iter()
-        .map(|m| Material {
-            youngs_modulus: m.youngs_modulus,
-            poisson_ratio: m.poisson_ratio,
-            density: m.density,
-            restitution: m.restitution,
-            sliding_friction: m.sliding_friction,
-            rolling_friction: m.rolling_friction,
-        })
-        .collect();
+    let materials: Vec<Material> = scene.materials.iter().map(material).collect();
     let table =
         MaterialTable::new(materials, law.damping).map_err(|e| RunError::dem("materials", e))?;
     let grid = scene.grid()?;

@@ -32,6 +32,7 @@ mod run_control;
 mod simulation;
 pub mod speed_bound;
 
+pub use build::{dem_world, drag_law, material};
 pub use checkpoint::flow_checkpoint_path;
 pub use checkpoint::info::CheckpointInfo;
 pub use checkpoint::scene::{RESTART_MAY_CHANGE, SceneRecord};
