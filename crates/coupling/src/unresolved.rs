@@ -62,7 +62,10 @@
 //! by one step, as in CFDEMcoupling).
 
 use sluice_dem::{Vec3, WetCollisions, World};
-use sluice_mesh::{CellField, Grid, StaggeredVector, face_gradient};
+use sluice_mesh::{
+    Bc, CellField, FaceLocation, Field, Grid, StaggeredVector, cell_to_face, face_gradient,
+    fill_ghosts,
+};
 use sluice_vof::{DtLimit, Forcing, Formulation, VoidFraction};
 
 use crate::coupler::{Coupler, FluidView};
@@ -274,6 +277,50 @@ impl UnresolvedCoupler {
     /// The settings.
     pub fn params(&self) -> &CouplingParams {
         &self.params
+    }
+
+    /// Model A: the pressure-gradient force (N) the particles of the last step received
+    /// through faces next to walls and inlets beyond what the fluid's `ε_f∇p` carries
+    /// there, from the pressure of `fluid` (zero in model B or without the force).
+    ///
+    /// The particles receive `−V_p∇p` gathered through the face map, so face `f` hands
+    /// them `S_f ∇p_f` per unit volume, `S_f` the solid fraction spread to it; the fluid
+    /// carries `ε_f∇p_f` with the arithmetic face mean `ε_f`. Away from walls
+    /// `S_f = 1 − ε_f`. A cell next to a wall or an inlet hands its whole solid volume to
+    /// its one unknown face ([`crate::faces`]), so there `S_f` exceeds `1 − ε_f` by half
+    /// the cell's solid fraction: the half cell between the wall and the cell's centre is
+    /// the prescribed face's control volume, which the fluid does not solve. The force
+    /// returned, `−V Σ_f (S_f − (1 − ε_f))∇p_f`, is what the prescribed faces carry: for
+    /// a bed resting on an inlet the pressure on the inlet face is the bottom row's
+    /// pressure plus its normal component over the inlet's area, and the drop from there
+    /// across the bed is the fluid's force on the particles (Zhou et al. 2010, set I).
+    pub fn wall_pressure_force(&mut self, fluid: FluidView<'_>) -> Result<[f64; 3], CouplingError> {
+        let flow = fluid.flow;
+        if !self.params.forces.pressure_gradient
+            || flow.params().formulation != Formulation::A
+            || self.volume.is_empty()
+        {
+            return Ok([0.0; 3]);
+        }
+        let v = self.grid().cell_volume();
+        let solid: Vec<f64> = self.volume.iter().map(|vp| vp / v).collect();
+        self.map.spread(&solid, &mut self.scalar)?;
+        let mut excess = StaggeredVector::zeros(self.faces.grid());
+        self.faces.scalar_to_faces(&self.scalar, &mut excess);
+        let mut eps = self.eps[1].clone();
+        fill_ghosts(&mut eps, flow.boundaries(), flow.time(), |_, _, _| {
+            Bc::Neumann(0.0)
+        })?;
+        let mut eps_face = StaggeredVector::zeros(self.faces.grid());
+        cell_to_face(&eps, &mut eps_face)?;
+        let mut grad = StaggeredVector::zeros(self.faces.grid());
+        face_gradient(flow.pressure(), &mut grad)?;
+        let mask = self.faces.mask();
+        Ok([
+            -v * excess_sum(&excess.x, &mask.x, &eps_face.x, &grad.x),
+            -v * excess_sum(&excess.y, &mask.y, &eps_face.y, &grad.y),
+            -v * excess_sum(&excess.z, &mask.z, &eps_face.z, &grad.z),
+        ])
     }
 
     fn grid(&self) -> &Grid {
@@ -671,6 +718,23 @@ impl Coupler for UnresolvedCoupler {
 }
 
 /// `out = a` on every face (ghosts included).
+/// `Σ_f m_f (S_f − (1 − ε_f)) ∇p_f` over one axis's faces (ghost faces have `m = 0`).
+fn excess_sum<L: FaceLocation>(
+    solid: &Field<L>,
+    mask: &Field<L>,
+    eps_face: &Field<L>,
+    grad: &Field<L>,
+) -> f64 {
+    solid
+        .data()
+        .iter()
+        .zip(mask.data())
+        .zip(eps_face.data())
+        .zip(grad.data())
+        .map(|(((s, m), e), g)| m * (s - (1.0 - e)) * g)
+        .sum()
+}
+
 fn copy_faces(out: &mut StaggeredVector, a: &StaggeredVector) -> Result<(), CouplingError> {
     out.x.copy_from(&a.x)?;
     out.y.copy_from(&a.y)?;

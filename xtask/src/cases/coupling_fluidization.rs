@@ -12,10 +12,12 @@ use crate::cases::coupling::{e, ergun_gradient};
 use crate::registry::{Case, Chart, Metric, Mode, Outcome, Series};
 use sluice_coupling::drag::{DragLaw, DuPlessisMasliyah, GidaspowErgunWenYu};
 use sluice_coupling::void_fraction::VoidFractionMethod;
-use sluice_coupling::{Coupler, CouplingParams, Direction, FluidView, Forces, UnresolvedCoupler};
+use sluice_coupling::{
+    Coupler, CouplingParams, Direction, FluidView, Forces, UnresolvedCoupler, step_flow,
+};
 use sluice_dem::{ContactLaw, Material, MaterialTable, SubCycling, Vec3, Wall, World, WorldParams};
-use sluice_mesh::{CellField, Grid, PatchKind, StaggeredVector, TimeFunction};
-use sluice_vof::{FlowModel, FlowParams, Fluid, Forcing};
+use sluice_mesh::{CellField, Grid, PatchKind, TimeFunction};
+use sluice_vof::{FlowModel, FlowParams, Fluid};
 
 /// Air at 20 °C, as in `validation/umf_ergun_glass_2p5mm_air.csv`.
 const AIR: Fluid = Fluid {
@@ -32,10 +34,6 @@ const UMF_WEN_YU: f64 = 1.2596;
 
 /// The cell size (m): two bead diameters, the paper's 5 mm.
 const CELL: f64 = 5e-3;
-
-/// Depth of the plenum under the distributor (m): the inlet's face sees ε = 1, so that
-/// its speed is the superficial speed through the bed.
-const PLENUM: f64 = 0.02;
 
 /// The case.
 pub fn cases() -> Vec<Case> {
@@ -56,7 +54,7 @@ struct Column {
     width: f64,
     /// Height of the poured packing (m).
     bed_top: f64,
-    /// Height of the domain above the distributor (m).
+    /// Height of the domain above the inlet (m).
     height: f64,
     /// Duration of the ramp from 0 to the top speed (s).
     ramp: f64,
@@ -181,9 +179,9 @@ fn run_column(column: &Column, drag: Box<dyn DragLaw>) -> Result<Curve, String> 
     let mut world = poured_bed(column)?;
     let d = D;
     let nx = (column.width / CELL).round() as usize;
-    let nz = ((column.height + PLENUM) / CELL).round() as usize;
+    let nz = (column.height / CELL).round() as usize;
     let g = Grid::from_extent(
-        [0.0, 0.0, -PLENUM],
+        [0.0, 0.0, 0.0],
         [column.width, DEPTH, column.height],
         [nx, 3, nz],
     )
@@ -206,18 +204,20 @@ fn run_column(column: &Column, drag: Box<dyn DragLaw>) -> Result<Curve, String> 
     };
     let mut coupler = UnresolvedCoupler::new(
         // Beads of half a cell: the exact overlap. A smoothing kernel over 3 d (a Gaussian
-        // of σ = 5.3 mm) would spread a bed 13 beads deep into the plenum under the
-        // distributor and the freeboard, and loosen its inner rows.
+        // of σ = 5.3 mm) would spread a bed 13 beads deep into the freeboard and loosen
+        // its inner rows.
         gas_params(drag, VoidFractionMethod::ExactOverlap),
         view,
     )
     .map_err(e)?;
-    // The row between the distributor plate and the bed, and a row near the outlet: the
-    // drop between them less the air column's weight is the bed's.
-    let k_low = 2isize;
+    // The bed rests on the inlet, a uniform distributor (its speed is superficial). The
+    // pressure on the inlet face is the bottom row's plus the pressure-gradient force the
+    // inlet face carries for the bottom half cell's beads, over the area
+    // (`UnresolvedCoupler::wall_pressure_force`); the drop from there to a row near the
+    // outlet, less the air column's weight, is the bed's.
     let k_high = nz as isize - 3;
-    let z_of = |k: isize| -PLENUM + (k as f64 + 0.5) * CELL;
-    let air_column = AIR.density * -gravity * (z_of(k_high) - z_of(k_low));
+    let z_of = |k: isize| (k as f64 + 0.5) * CELL;
+    let air_column = AIR.density * -gravity * z_of(k_high);
     let row = |f: &CellField, k: isize| {
         let mut s = 0.0;
         for j in 0..3 {
@@ -238,12 +238,6 @@ fn run_column(column: &Column, drag: Box<dyn DragLaw>) -> Result<Curve, String> 
     let weight = solid * (RHO_P - AIR.density) * -gravity / area;
     let end = column.ramp + column.hold;
     let gross = solid * RHO_P * -gravity;
-    // The distributor: a porous plate in the plenum's second row (its two z-faces, 2h
-    // of resistance) whose pressure drop at Wen–Yu's U_mf is 30 % of the bed's, as
-    // fluidised beds are built (Kunii & Levenspiel 1991: 20–40 %) so that the gas
-    // enters the bed evenly rather than through the first channel that opens.
-    let plate = 0.3 * weight / (2.0 * CELL * UMF_WEN_YU);
-    let mut implicit = StaggeredVector::zeros(&g);
     let mut points = Vec::new();
     let mut carried = Vec::new();
     let (mut sum_u, mut sum_dp, mut sum_f, mut dt_sum) = (0.0, 0.0, 0.0, 0.0);
@@ -257,17 +251,10 @@ fn run_column(column: &Column, drag: Box<dyn DragLaw>) -> Result<Curve, String> 
             .min(5e-4)
             .min(end - flow.time());
         let t_mid = flow.time() + 0.5 * dt;
-        step_with_plate(
-            &mut coupler,
-            &mut flow,
-            &mut world,
-            &mut implicit,
-            plate,
-            dt,
-        )?;
+        step_flow(&mut coupler, &mut flow, &mut world, dt).map_err(e)?;
         if eps.is_nan() {
-            // The packing's inner rows: a bead's width above the distributor to a
-            // kernel's width under the top.
+            // The packing's inner rows: a bead's width above the inlet to a kernel's
+            // width under the top.
             let f = coupler.void_fraction().expect("two-way");
             let rows: Vec<isize> = (0..nz as isize)
                 .filter(|&k| z_of(k) > 2.0 * d && z_of(k) < column.bed_top - 4.0 * d)
@@ -280,7 +267,14 @@ fn run_column(column: &Column, drag: Box<dyn DragLaw>) -> Result<Curve, String> 
         let held: f64 = world.external_forces_mut().iter().map(|f| f.z).sum();
         sum_f += drag + dt * held;
         let p = flow.pressure();
-        sum_dp += dt * (row(p, k_low) - row(p, k_high) - air_column);
+        let inlet_share = coupler
+            .wall_pressure_force(FluidView {
+                flow: &flow,
+                liquid_fraction: None,
+            })
+            .map_err(e)?[2]
+            / area;
+        sum_dp += dt * (row(p, 0) + inlet_share - row(p, k_high) - air_column);
         sum_u += dt * inlet.eval(t_mid);
         dt_sum += dt;
         if dt_sum >= BIN - 1e-12 {
@@ -299,53 +293,6 @@ fn run_column(column: &Column, drag: Box<dyn DragLaw>) -> Result<Curve, String> 
         gross,
         area,
     })
-}
-
-/// One coupled step in the order of [`sluice_coupling::step_flow`], with the
-/// distributor plate's resistance `plate` (kg m⁻³ s⁻¹) added to the coupling's implicit
-/// coefficient on the z-faces of the plenum's second row (held in `implicit`).
-fn step_with_plate(
-    coupler: &mut UnresolvedCoupler,
-    flow: &mut FlowModel,
-    world: &mut World,
-    implicit: &mut StaggeredVector,
-    plate: f64,
-    dt: f64,
-) -> Result<(), String> {
-    fn view(flow: &FlowModel) -> FluidView<'_> {
-        FluidView {
-            flow,
-            liquid_fraction: None,
-        }
-    }
-    coupler.to_fluid(world, view(flow), dt).map_err(e)?;
-    let forcing = coupler.forcing();
-    if let Some(k) = forcing.implicit {
-        implicit.x.copy_from(&k.x).map_err(e)?;
-        implicit.y.copy_from(&k.y).map_err(e)?;
-        implicit.z.copy_from(&k.z).map_err(e)?;
-    }
-    let [nx, ny, _] = flow.grid().cells();
-    for k in [1, 2] {
-        for j in 0..ny as isize {
-            for i in 0..nx as isize {
-                *implicit.z.get_mut(i, j, k) += plate;
-            }
-        }
-    }
-    flow.step(
-        dt,
-        &Forcing {
-            implicit: Some(implicit),
-            ..forcing
-        },
-    )
-    .map_err(e)?;
-    coupler.to_particles(view(flow), world, dt).map_err(e)?;
-    world.set_time_step(dt, SubCycling::Allow).map_err(e)?;
-    world.step().map_err(e)?;
-    coupler.after_particles(world, dt).map_err(e)?;
-    Ok(())
 }
 
 /// The minimum fluidisation speed read from the curve as experiments read it: the
@@ -486,10 +433,8 @@ fn fluidization(mode: Mode) -> Result<Outcome, String> {
                 "the fixed branch of the run against Ergun (1952) at the bed's own ε",
             ));
             // The fluid's force on the beads equals Δp·A here too: the part of the weight
-            // the plateau misses rests on the distributor. The bed's bottom layer stays
-            // on it (80–93 of its ~96 beads touching in the 4 cm column) while the bed
-            // above breathes with a period of ~0.13 s; those beads gather ε and ∇p partly
-            // from the empty plenum under the DEM floor.
+            // the plateau misses rests on the floor, the bed's bottom layer, whose beads
+            // see the looser packing against a flat wall.
             out.metrics.push(windowed(
                 mode,
                 Metric::new(
@@ -564,7 +509,7 @@ fn fluidization(mode: Mode) -> Result<Outcome, String> {
             format!("{label}: fluid force on the fluidised beads over their weight"),
             high.iter().sum::<f64>() / high.len().max(1) as f64 - 1.0,
             "1",
-            "what the walls and the distributor do not carry",
+            "what the walls and the floor do not carry",
         ));
         series.push(Series {
             label: format!("{label}: fluid force on the beads / their weight"),
