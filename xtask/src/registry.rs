@@ -159,6 +159,7 @@ pub fn all_cases() -> Vec<Case> {
     cases.extend(crate::cases::coupling_settling::cases());
     cases.extend(crate::cases::coupling_stability::cases());
     cases.extend(crate::cases::coupling_wet::cases());
+    cases.extend(crate::cases::case_dam_break::cases());
     cases.extend(crate::cases::case_collision::cases());
     cases
 }

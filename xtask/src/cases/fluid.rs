@@ -23,7 +23,7 @@ const GHIA: &str = include_str!("../../../validation/ghia1982_cavity.csv");
 const MM_FRONT: &str =
     include_str!("../../../validation/martin_moyce_1952_n2sq2_surge_front_table2.csv");
 /// Martin & Moyce (1952), Table 6: residual height H = h/(2a) against τ = t√(g/a).
-const MM_HEIGHT: &str =
+pub(crate) const MM_HEIGHT: &str =
     include_str!("../../../validation/martin_moyce_1952_n2sq2_residual_height_table6.csv");
 
 /// The fluid cases.
@@ -204,7 +204,7 @@ fn ghia(component: &str, re: u32) -> Result<Vec<(f64, f64)>, String> {
 }
 
 /// Linear interpolation in sorted samples.
-fn interp(samples: &[(f64, f64)], x: f64) -> f64 {
+pub(crate) fn interp(samples: &[(f64, f64)], x: f64) -> f64 {
     for w in samples.windows(2) {
         if x >= w[0].0 && x <= w[1].0 {
             let s = (x - w[0].0) / (w[1].0 - w[0].0);
@@ -605,7 +605,7 @@ fn hydrostatic_run(g: &Grid, b: Boundaries, tag: &str) -> Result<Vec<Metric>, St
 }
 
 /// (x, y) pairs of a Martin & Moyce table.
-fn table(text: &str, name: &str) -> Result<Vec<(f64, f64)>, String> {
+pub(crate) fn table(text: &str, name: &str) -> Result<Vec<(f64, f64)>, String> {
     let mut out = Vec::new();
     for line in text.lines() {
         let l = line.trim();

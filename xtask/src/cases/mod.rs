@@ -1,6 +1,7 @@
 //! The cases and benchmarks, one module per crate.
 
 pub mod case_collision;
+pub mod case_dam_break;
 pub mod coupling;
 pub mod coupling_bench;
 pub mod coupling_fluidization;
