@@ -34,7 +34,17 @@ pub fn material(m: &sluice_io::scene::Material) -> Material {
 /// For a world of one's own, [`material`] and [`drag_law`] turn the scene's materials and
 /// drag law into the crates' types.
 pub fn dem_world(scene: &Scene) -> Result<World, RunError> {
-    let law = ContactLaw::hertz_mindlin();
+    // Rolling resistance (constant directional torque, Ai et al. 2011) when a material
+    // asks for it; without it the contact kernel skips the rolling terms.
+    let rolling = if scene.materials.iter().any(|m| m.rolling_friction > 0.0) {
+        sluice_dem::RollingModel::ConstantTorque
+    } else {
+        sluice_dem::RollingModel::None
+    };
+    let law = ContactLaw {
+        rolling,
+        ..ContactLaw::hertz_mindlin()
+    };
     let materials: Vec<Material> = scene.materials.iter().map(material).collect();
     let table =
         MaterialTable::new(materials, law.damping).map_err(|e| RunError::dem("materials", e))?;

@@ -64,6 +64,35 @@ fn a_dem_scene_settles_and_writes_its_series() {
 }
 
 #[test]
+fn a_materials_rolling_friction_acts() {
+    // The same pour with μ_r = 0 and 0.3: the rolling torque slows the beads' spin on
+    // the floor and on each other, so their kinetic energy after 0.1 s differs.
+    let dir = scene_dir("rolling");
+    let mut energy = Vec::new();
+    for mu_r in [0.0, 0.3] {
+        let material = SOFT.replace(
+            "sliding_friction: 0.3)",
+            &format!("sliding_friction: 0.3, rolling_friction: {mu_r})"),
+        );
+        let text = format!(
+            r#"(domain: (size: (0.02, 0.02, 0.04), cells: (4, 4, 8)), {material}
+               particles: [Insert(material: "soft", amount: Count(40), diameter: Fixed(0.003),
+                                  region: Box(min: (0.0, 0.0, 0.01), max: (0.02, 0.02, 0.04)), seed: 3)],
+               output: (directory: "out", interval: 0.05),
+               end_time: 0.1)"#
+        );
+        let mut sim = Simulation::new(load(&dir, &text), "scene.ron").unwrap();
+        let mut last = None;
+        sim.run(|p| last = Some(*p)).unwrap();
+        let beads = last.expect("progress").particles.expect("beads");
+        energy.push(beads.kinetic_energy_per_particle);
+        std::fs::remove_dir_all(dir.join("out")).unwrap();
+    }
+    assert_ne!(energy[0], energy[1], "{energy:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn scenes_the_loop_cannot_take_are_refused_with_the_reason() {
     let dir = scene_dir("fluid");
     let empty = "(domain: (size: (0.1, 0.01, 0.1), cells: (10, 1, 10)), end_time: 1.0)";
