@@ -28,7 +28,10 @@ pub struct Material {
     pub restitution: f64,
     /// Coulomb sliding friction coefficient μ_f (≥ 0).
     pub sliding_friction: f64,
-    /// Rolling friction coefficient (≥ 0, dimensionless). Default 0.
+    /// Rolling friction coefficient μ_r (≥ 0, dimensionless): a contact's rolling torque
+    /// is capped at μ_r R* F_n, the constant directional torque of Ai, Chen, Rotter & Ooi
+    /// (2011, Powder Technol. 206:269), the program's rolling model when any material
+    /// sets it. Default 0 (no rolling resistance).
     #[serde(default)]
     pub rolling_friction: f64,
 }
