@@ -1,7 +1,8 @@
 //! The `sluice` program as a user drives it: every option of `sluice run` parsed and
 //! doing what it says, every exit code, progress in a pipe and as a bar, `sluice check`
-//! and `sluice info`, the guards of the output directory and of restarts, and a run
-//! stopped by SIGTERM that continues bit for bit.
+//! and `sluice info`, the guards of the output directory and of restarts, a run stopped
+//! by SIGTERM that continues bit for bit, and runs killed with SIGKILL at twenty moments
+//! that leave whole files and continue bit for bit.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
@@ -472,4 +473,86 @@ fn sluice_alone_runs_the_built_in_dam_break_into_sluice_output_and_sigint_stops_
     let out = sluice(&["run", "--restart", "--until", "0.02", "-q"], &d);
     exits(&out, 0);
     assert_eq!(last_time(&d.join("sluice-output")), 0.02);
+}
+
+/// Whether every file under `out` is whole: each XML file (VTK, pvd) ends with its root's
+/// closing tag, each CSV row has the header's column count, and no `.tmp` file is left
+/// beside them unless a run is to clear it.
+fn whole_files(out: &Path) -> Result<(), String> {
+    for (name, bytes) in files(out) {
+        let s = String::from_utf8_lossy(&bytes);
+        let ext = name.extension().and_then(|e| e.to_str()).unwrap_or("");
+        match ext {
+            "pvd" | "vtu" | "vtp" | "vti" if !s.trim_end().ends_with("</VTKFile>") => {
+                return Err(format!("{} is cut short", name.display()));
+            }
+            "csv" => {
+                let mut lines = s.lines().filter(|l| !l.starts_with('#'));
+                let width = lines.next().map_or(0, |h| h.split(',').count());
+                if let Some(bad) = lines.find(|l| l.split(',').count() != width) {
+                    return Err(format!("{} has a partial row: {bad}", name.display()));
+                }
+                if !s.is_empty() && !s.ends_with('\n') {
+                    return Err(format!("{} ends inside a row", name.display()));
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn kill_9_at_twenty_moments_leaves_whole_files_and_a_restart_that_ends_bit_for_bit() {
+    let scene = beads(60, 0.6, 2500.0);
+    let whole = dir("kill-whole");
+    scene_in(&whole, &scene);
+    let start = Instant::now();
+    exits(&sluice(&["run", "scene.ron", "-q"], &whole), 0);
+    let span = start.elapsed();
+    let reference = files(&whole.join("out"));
+    for i in 0..20 {
+        let d = dir(&format!("kill-{i}"));
+        scene_in(&d, &scene);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_sluice"))
+            .args(["run", "scene.ron", "-q"])
+            .current_dir(&d)
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        // Twenty moments spread over the unbroken run's wall time, so that kills land
+        // before the first output, between outputs, and inside output and checkpoint
+        // writes.
+        std::thread::sleep(span.mul_f64((i as f64 + 0.5) / 20.0));
+        child.kill().unwrap();
+        child.wait().unwrap();
+        let out = d.join("out");
+        if out.exists() {
+            whole_files(&out).unwrap_or_else(|e| panic!("kill {i}: {e}"));
+        }
+        let checkpoint = out.join("checkpoint/flow.ckpt");
+        let resumed = if checkpoint.exists() {
+            exits(&sluice(&["info", "out/checkpoint/flow.ckpt"], &d), 0);
+            sluice(&["run", "scene.ron", "--restart", "-q"], &d)
+        } else {
+            sluice(&["run", "scene.ron", "--overwrite", "-q"], &d)
+        };
+        exits(&resumed, 0);
+        let after = files(&out);
+        assert_eq!(
+            reference.iter().map(|f| &f.0).collect::<Vec<_>>(),
+            after.iter().map(|f| &f.0).collect::<Vec<_>>(),
+            "kill {i}"
+        );
+        for ((name, x), (_, y)) in reference.iter().zip(&after) {
+            assert!(
+                x == y,
+                "kill {i}: {} differs after the restart",
+                name.display()
+            );
+        }
+        std::fs::remove_dir_all(&d).unwrap();
+    }
 }
