@@ -161,5 +161,6 @@ pub fn all_cases() -> Vec<Case> {
     cases.extend(crate::cases::coupling_wet::cases());
     cases.extend(crate::cases::case_dam_break::cases());
     cases.extend(crate::cases::case_collision::cases());
+    cases.extend(crate::cases::case_spout::cases());
     cases
 }

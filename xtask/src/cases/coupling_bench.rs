@@ -32,20 +32,20 @@ pub fn benches() -> Vec<BenchCase> {
 }
 
 /// The spout bed's box (m), from the origin.
-const EXTENT: [f64; 3] = [0.15, 0.015, 0.75];
+pub(crate) const EXTENT: [f64; 3] = [0.15, 0.015, 0.75];
 /// Its cells, 5 mm cubes.
-const CELLS: [usize; 3] = [30, 3, 150];
+pub(crate) const CELLS: [usize; 3] = [30, 3, 150];
 /// Air speed through the inlet at z = 0 (m/s).
-const INLET_SPEED: f64 = 1.5;
+pub(crate) const INLET_SPEED: f64 = 1.5;
 /// Air at 20 °C.
-const AIR: Fluid = Fluid {
+pub(crate) const AIR: Fluid = Fluid {
     density: 1.205,
     viscosity: 1.81e-5,
 };
 /// Gravity (m/s²).
-const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
+pub(crate) const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 /// The fluid step (s).
-const DT: f64 = 1e-4;
+pub(crate) const DT: f64 = 1e-4;
 /// Untimed coupled steps before the timed ones.
 const WARM_STEPS: usize = 2;
 

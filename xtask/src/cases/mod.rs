@@ -2,6 +2,7 @@
 
 pub mod case_collision;
 pub mod case_dam_break;
+pub mod case_spout;
 pub mod coupling;
 pub mod coupling_bench;
 pub mod coupling_fluidization;
