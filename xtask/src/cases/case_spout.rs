@@ -401,12 +401,12 @@ fn spout_fluid(mode: Mode) -> Result<Outcome, String> {
     // packing as a plug (Δp reaches 8 W/A in the first milliseconds, the fixed bed's
     // Ergun drop) and a cavity opens under it; the plug is at 0.45–0.6 m at 0.25 s and
     // falls back over the next few tenths of a second. The quick run averages over
-    // 0.1–0.2 s, the lift, where only the gas–bead momentum exchange is steady; the
+    // 0.06–0.12 s, the lift, where only the gas–bead momentum exchange is steady; the
     // full one from 0.6 s, after the plug has fallen back into periodic spouting.
     let span = match mode {
         Mode::Quick => Span {
-            end: 0.2,
-            from: 0.1,
+            end: 0.12,
+            from: 0.06,
         },
         Mode::Full => Span {
             end: 1.5,
