@@ -173,6 +173,9 @@ pub struct UnresolvedCoupler {
     cells: [CellField; 3],
     scalar: CellField,
     grad: StaggeredVector,
+    /// Scratch of [`UnresolvedCoupler::wall_pressure_force`]: the spread solid fraction
+    /// and the face mean of ε.
+    face_scratch: [StaggeredVector; 2],
     /// The face velocity of the previous fluid step, for `∂u/∂t` of the added mass.
     previous_velocity: Option<StaggeredVector>,
     /// Per particle of the map (in the map's order): id, volume, velocity at
@@ -252,6 +255,7 @@ impl UnresolvedCoupler {
             cells: [cell(), cell(), cell()],
             scalar: cell(),
             grad: StaggeredVector::zeros(&grid),
+            face_scratch: [StaggeredVector::zeros(&grid), StaggeredVector::zeros(&grid)],
             previous_velocity: None,
             ids: Vec::new(),
             volume: Vec::new(),
@@ -305,16 +309,17 @@ impl UnresolvedCoupler {
         let v = self.grid().cell_volume();
         let solid: Vec<f64> = self.volume.iter().map(|vp| vp / v).collect();
         self.map.spread(&solid, &mut self.scalar)?;
-        let mut excess = StaggeredVector::zeros(self.faces.grid());
-        self.faces.scalar_to_faces(&self.scalar, &mut excess);
-        let mut eps = self.eps[1].clone();
-        fill_ghosts(&mut eps, flow.boundaries(), flow.time(), |_, _, _| {
+        let [excess, eps_face] = &mut self.face_scratch;
+        self.faces.scalar_to_faces(&self.scalar, excess);
+        // ε with zero-gradient ghosts, as the fluid forms its face mean.
+        let eps = &mut self.cells[0];
+        eps.copy_from(&self.eps[1])?;
+        fill_ghosts(eps, flow.boundaries(), flow.time(), |_, _, _| {
             Bc::Neumann(0.0)
         })?;
-        let mut eps_face = StaggeredVector::zeros(self.faces.grid());
-        cell_to_face(&eps, &mut eps_face)?;
-        let mut grad = StaggeredVector::zeros(self.faces.grid());
-        face_gradient(flow.pressure(), &mut grad)?;
+        cell_to_face(eps, eps_face)?;
+        let grad = &mut self.grad;
+        face_gradient(flow.pressure(), grad)?;
         let mask = self.faces.mask();
         Ok([
             -v * excess_sum(&excess.x, &mask.x, &eps_face.x, &grad.x),
