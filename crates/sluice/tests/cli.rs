@@ -381,6 +381,22 @@ fn files(root: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     v
 }
 
+/// Asserts that two file sets (from [`files`]) hold the same files with the same bytes.
+fn assert_same_files(a: &[(PathBuf, Vec<u8>)], b: &[(PathBuf, Vec<u8>)], context: &str) {
+    assert_eq!(
+        a.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        b.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        "{context}"
+    );
+    for ((name, x), (_, y)) in a.iter().zip(b) {
+        assert!(
+            x == y,
+            "{context}: {} differs after the restart",
+            name.display()
+        );
+    }
+}
+
 /// Sends `signal` (`-TERM`, `-INT`) to `child` once `ready` holds, and waits for it.
 fn signal_when(child: Child, signal: &str, ready: impl Fn() -> bool) -> Output {
     let start = Instant::now();
@@ -428,14 +444,11 @@ fn sigterm_checkpoints_the_step_and_the_restart_ends_bit_for_bit_as_an_unbroken_
     exits(&out, 0);
     let resumed = sluice(&["run", "scene.ron", "--restart", "-q"], &broken);
     exits(&resumed, 0);
-    let (a, b) = (files(&whole.join("out")), files(&broken.join("out")));
-    assert_eq!(
-        a.iter().map(|f| &f.0).collect::<Vec<_>>(),
-        b.iter().map(|f| &f.0).collect::<Vec<_>>()
+    assert_same_files(
+        &files(&whole.join("out")),
+        &files(&broken.join("out")),
+        "SIGTERM",
     );
-    for ((name, x), (_, y)) in a.iter().zip(&b) {
-        assert!(x == y, "{} differs after the restart", name.display());
-    }
 }
 
 #[test]
@@ -540,19 +553,7 @@ fn kill_9_at_twenty_moments_leaves_whole_files_and_a_restart_that_ends_bit_for_b
             sluice(&["run", "scene.ron", "--overwrite", "-q"], &d)
         };
         exits(&resumed, 0);
-        let after = files(&out);
-        assert_eq!(
-            reference.iter().map(|f| &f.0).collect::<Vec<_>>(),
-            after.iter().map(|f| &f.0).collect::<Vec<_>>(),
-            "kill {i}"
-        );
-        for ((name, x), (_, y)) in reference.iter().zip(&after) {
-            assert!(
-                x == y,
-                "kill {i}: {} differs after the restart",
-                name.display()
-            );
-        }
+        assert_same_files(&reference, &files(&out), &format!("kill {i}"));
         std::fs::remove_dir_all(&d).unwrap();
     }
 }
