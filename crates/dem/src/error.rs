@@ -66,8 +66,12 @@ pub enum DemError {
         /// The first few pairs: ids and overlap relative to the smaller radius.
         first: Vec<(u64, u64, f64)>,
     },
-    /// A particle whose centre lies outside a containing wall.
-    #[error("particle {id} at ({x:.6}, {y:.6}, {z:.6}) m lies outside wall {wall}")]
+    /// A particle whose centre lies outside a containing wall: refused when the particle
+    /// or the wall is added, and at the start of a run (after `particles_mut`).
+    #[error(
+        "particle {id} at ({x:.6}, {y:.6}, {z:.6}) m lies {distance:.3e} m outside wall {wall} \
+         (its centre must be on the side the wall's normal points to)"
+    )]
     OutsideWall {
         /// Particle id.
         id: u64,
@@ -79,6 +83,8 @@ pub enum DemError {
         z: f64,
         /// Index of the wall.
         wall: usize,
+        /// How far the centre lies outside the wall (m), [`crate::Wall::distance_outside`].
+        distance: f64,
     },
     /// A non-finite position, velocity or angular velocity.
     #[error("non-finite {field} of particle {id} at step {step}")]

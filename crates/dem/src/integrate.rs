@@ -8,7 +8,7 @@
 //!
 //! Once a coupling has set fluid terms ([`crate::Particles::fluid_terms_mut`]: drag
 //! coefficient c (kg/s), fluid velocity u_f (m/s), added mass m_a (kg)), the particle
-//! momentum equation is that of Li & Li 2017, eq. (9), with the drag F_d = c (u_f − v) of
+//! momentum equation is that of Li & Li 2017, Particuology, eq. (9), with the drag F_d = c (u_f − v) of
 //! eq. (11)–(14) and the added-mass force of eq. (15) split into its fluid-acceleration
 //! part (in F_ext, set by the coupling) and −m_a dv/dt:
 //!

@@ -9,11 +9,15 @@
 //! pair default to the geometric mean of the two materials (so a frictionless partner
 //! makes a frictionless pair) and can be overridden per pair. The damping coefficient
 //! that gives the pair restitution (α of Tsuji or ζ of the linear dashpot, see
-//! [`crate::contact::damping`]) is solved once here, when the table is built.
+//! [`crate::contact::damping`]) is solved here, once per distinct restitution: the table
+//! keeps every (e, coefficient) it solved, and [`MaterialTable::set_pair`] and clones of
+//! the table reuse them. A solve integrates the contact oscillator about ten times,
+//! ≈ 50 ms in a release build, so a sweep that builds many worlds of the same materials
+//! should build the table once and clone it.
 //! R* = R₁R₂/(R₁ + R₂) and m* = m₁m₂/(m₁ + m₂) depend on sizes and are formed per contact.
 
-use crate::DemError;
 use crate::contact::damping::DampingModel;
+use crate::{ContactLaw, DemError};
 
 /// A solid material (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,8 +37,10 @@ pub struct Material {
 }
 
 impl Material {
-    /// The glass of the paper (Li & Li 2017): E = 6e10 Pa, ν = 0.23, ρ = 2526 kg/m³,
-    /// e = 0.97, μ = 0.09, no rolling friction.
+    /// The glass beads of Li & Li (2017, "Implementation and validation of a
+    /// volume-of-fluid and discrete-element-method combined solver in OpenFOAM",
+    /// *Particuology*, doi:10.1016/j.partic.2017.09.007, Table 1): E = 6e10 Pa,
+    /// ν = 0.23, ρ = 2526 kg/m³, e = 0.97, μ = 0.09, no rolling friction.
     pub fn glass() -> Material {
         Material {
             youngs_modulus: 6e10,
@@ -111,12 +117,27 @@ pub struct PairProperties {
     pub damping: f64,
 }
 
+/// Restitution and friction of one material pair, overriding the geometric means of
+/// its two materials ([`MaterialTable::set_pair`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairOverride {
+    /// Normal coefficient of restitution e of the pair (1), in (0, 1].
+    pub restitution: f64,
+    /// Coulomb sliding friction coefficient μ of the pair (1), ≥ 0.
+    pub sliding_friction: f64,
+    /// Rolling friction coefficient μ_r of the pair (1), ≥ 0.
+    pub rolling_friction: f64,
+}
+
 /// The materials and the symmetric table of their pair properties.
 #[derive(Clone, Debug)]
 pub struct MaterialTable {
     materials: Vec<Material>,
     pairs: Vec<PairProperties>,
     damping: DampingModel,
+    /// Every (restitution, damping coefficient) solved so far, so that a restitution is
+    /// solved once (a handful of distinct values: a linear search).
+    solved: Vec<(f64, f64)>,
 }
 
 fn compliance(m: &Material) -> (f64, f64) {
@@ -125,8 +146,9 @@ fn compliance(m: &Material) -> (f64, f64) {
 }
 
 impl MaterialTable {
-    /// Builds the table for `materials`, solving the damping coefficient of each pair
-    /// for `damping`.
+    /// Builds the table for `materials`, solving the damping coefficient of each
+    /// distinct pair restitution for `damping`, which must be the contact law's
+    /// ([`crate::World::new`] checks it; [`MaterialTable::for_law`] takes it from the law).
     pub fn new(materials: Vec<Material>, damping: DampingModel) -> Result<MaterialTable, DemError> {
         if materials.is_empty() {
             return Err(DemError::InvalidParameter {
@@ -139,50 +161,53 @@ impl MaterialTable {
             m.validate()?;
         }
         let n = materials.len();
-        let mut pairs = Vec::with_capacity(n * n);
-        // Pairs sharing a restitution share the (costly, ~50 ms) damping solve.
-        let mut solved: Vec<(f64, f64)> = Vec::new();
-        for a in &materials {
-            for b in &materials {
-                let (ca, sa) = compliance(a);
-                let (cb, sb) = compliance(b);
+        let mut table = MaterialTable {
+            materials,
+            pairs: Vec::with_capacity(n * n),
+            damping,
+            solved: Vec::new(),
+        };
+        for a in 0..n {
+            for b in 0..n {
+                let (ma, mb) = (table.materials[a], table.materials[b]);
+                let (ca, sa) = compliance(&ma);
+                let (cb, sb) = compliance(&mb);
                 // Two rigid materials give E* = ∞: walls never touch walls, and a
                 // particle must have a finite E (checked when it is added).
-                let e = (a.restitution * b.restitution).sqrt();
-                let damping_coefficient = match solved.iter().find(|s| s.0 == e) {
-                    Some(s) => s.1,
-                    None => {
-                        let c = damping.coefficient(e)?;
-                        solved.push((e, c));
-                        c
-                    }
-                };
-                pairs.push(PairProperties {
+                let e = (ma.restitution * mb.restitution).sqrt();
+                let damping = table.coefficient(e)?;
+                table.pairs.push(PairProperties {
                     e_star: 1.0 / (ca + cb),
                     g_star: 1.0 / (sa + sb),
                     restitution: e,
-                    sliding_friction: (a.sliding_friction * b.sliding_friction).sqrt(),
-                    rolling_friction: (a.rolling_friction * b.rolling_friction).sqrt(),
-                    damping: damping_coefficient,
+                    sliding_friction: (ma.sliding_friction * mb.sliding_friction).sqrt(),
+                    rolling_friction: (ma.rolling_friction * mb.rolling_friction).sqrt(),
+                    damping,
                 });
             }
         }
-        Ok(MaterialTable {
-            materials,
-            pairs,
-            damping,
-        })
+        Ok(table)
     }
 
-    /// Overrides restitution and friction of the pair (a, b) (both orders).
-    pub fn set_pair(
-        &mut self,
-        a: usize,
-        b: usize,
-        restitution: f64,
-        sliding_friction: f64,
-        rolling_friction: f64,
-    ) -> Result<(), DemError> {
+    /// Builds the table for `materials` with the damping model of `law`, so that the
+    /// two cannot disagree: the same as `MaterialTable::new(materials, law.damping)`.
+    pub fn for_law(materials: Vec<Material>, law: &ContactLaw) -> Result<MaterialTable, DemError> {
+        MaterialTable::new(materials, law.damping)
+    }
+
+    /// The damping coefficient of restitution `e`, solved once per distinct `e`.
+    fn coefficient(&mut self, e: f64) -> Result<f64, DemError> {
+        if let Some(&(_, c)) = self.solved.iter().find(|s| s.0 == e) {
+            return Ok(c);
+        }
+        let c = self.damping.coefficient(e)?;
+        self.solved.push((e, c));
+        Ok(c)
+    }
+
+    /// Overrides restitution and friction of the pair (a, b) (both orders); the damping
+    /// coefficient is solved unless this table solved `restitution` already.
+    pub fn set_pair(&mut self, a: usize, b: usize, pair: PairOverride) -> Result<(), DemError> {
         let n = self.materials.len();
         if a >= n {
             return Err(DemError::UnknownMaterial(a));
@@ -191,18 +216,18 @@ impl MaterialTable {
             return Err(DemError::UnknownMaterial(b));
         }
         let probe = Material {
-            restitution,
-            sliding_friction,
-            rolling_friction,
+            restitution: pair.restitution,
+            sliding_friction: pair.sliding_friction,
+            rolling_friction: pair.rolling_friction,
             ..self.materials[a]
         };
         probe.validate()?;
-        let damping = self.damping.coefficient(restitution)?;
+        let damping = self.coefficient(pair.restitution)?;
         for (i, j) in [(a, b), (b, a)] {
             let p = &mut self.pairs[i * n + j];
-            p.restitution = restitution;
-            p.sliding_friction = sliding_friction;
-            p.rolling_friction = rolling_friction;
+            p.restitution = pair.restitution;
+            p.sliding_friction = pair.sliding_friction;
+            p.rolling_friction = pair.rolling_friction;
             p.damping = damping;
         }
         Ok(())

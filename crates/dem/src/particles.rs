@@ -9,7 +9,7 @@
 //! particle up by id with [`Particles::index_of`].
 //!
 //! A fluid coupling may also give each sphere *fluid terms*, held over the sub-steps like
-//! the external force (Li & Li 2017, eq. (9) with the drag of eq. (11)–(14) and the
+//! the external force (Li & Li 2017, Particuology, eq. (9) with the drag of eq. (11)–(14) and the
 //! added mass of eq. (15)): a drag coefficient c ≥ 0 (kg/s) with the fluid velocity u_f
 //! at the sphere (m/s), so that the drag force is F_d = c (u_f − v), and an added mass
 //! m_a ≥ 0 (kg), the implicit part of the added-mass force, −m_a dv/dt (m_a = ½ ρ_f V_p
@@ -37,7 +37,7 @@ pub struct ParticleSpec {
 }
 
 impl ParticleSpec {
-    /// A sphere at rest.
+    /// A sphere at rest: centre (m), radius (m), index in the material table.
     pub fn at_rest(position: Vec3, radius: f64, material: usize) -> ParticleSpec {
         ParticleSpec {
             position,
@@ -47,6 +47,24 @@ impl ParticleSpec {
             material,
         }
     }
+
+    /// The same sphere moving at `velocity` (m/s).
+    pub fn with_velocity(mut self, velocity: Vec3) -> ParticleSpec {
+        self.velocity = velocity;
+        self
+    }
+
+    /// The same sphere spinning at `angular_velocity` (rad/s).
+    pub fn with_angular_velocity(mut self, angular_velocity: Vec3) -> ParticleSpec {
+        self.angular_velocity = angular_velocity;
+        self
+    }
+
+    /// The same sphere of material `material` (index in the material table).
+    pub fn with_material(mut self, material: usize) -> ParticleSpec {
+        self.material = material;
+        self
+    }
 }
 
 /// The fluid terms of every particle, by storage index, for writing
@@ -55,13 +73,13 @@ impl ParticleSpec {
 #[derive(Debug)]
 pub struct FluidTermsMut<'a> {
     /// Drag coefficient c ≥ 0 (kg/s) of the drag force F_d = c (u_f − v) in the particle
-    /// momentum equation (Li & Li 2017, eq. (9)); the coupling's drag law (eq. (11)–(14))
+    /// momentum equation (Li & Li 2017, Particuology, eq. (9)); the coupling's drag law (eq. (11)–(14))
     /// gives c, the DEM needs only the coefficient. Zero when first allocated.
     pub drag: &'a mut [f64],
     /// Fluid velocity u_f at the particle (m/s), zero when first allocated.
     pub fluid_velocity: &'a mut [Vec3],
     /// Added mass m_a ≥ 0 (kg): the particle is accelerated as if its mass were m + m_a
-    /// (the −m_a dv/dt part of the added-mass force of Li & Li 2017, eq. (15), m_a =
+    /// (the −m_a dv/dt part of the added-mass force of Li & Li 2017, Particuology, eq. (15), m_a =
     /// C_a ρ_f V_p with C_a = ½ for a sphere). Zero when first allocated.
     pub added_mass: &'a mut [f64],
 }
@@ -129,9 +147,14 @@ impl Particles {
         self.id.is_empty()
     }
 
+    /// The id the next pushed sphere will get.
+    pub(crate) fn next_id(&self) -> u64 {
+        self.index_of_id.len() as u64
+    }
+
     /// Appends a sphere of density `density` (kg/m³); returns its new id.
     pub(crate) fn push(&mut self, s: &ParticleSpec, density: f64) -> Result<u64, DemError> {
-        let id = self.index_of_id.len() as u64;
+        let id = self.next_id();
         let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
         let field = if !finite(&s.position) {
             Some("position")
@@ -290,15 +313,22 @@ impl Particles {
     pub fn inertias(&self) -> &[f64] {
         &self.inertia
     }
-    /// Material indices.
-    pub fn materials(&self) -> &[u32] {
-        &self.material
+    /// Material indices (into the material table, as [`ParticleSpec::material`]), by
+    /// storage index; stored as 4 bytes each.
+    pub fn materials(&self) -> impl ExactSizeIterator<Item = usize> + '_ {
+        self.material.iter().map(|&m| m as usize)
     }
-    /// Contact forces of the last step, walls and gravity excluded (N).
+    /// Material index of the particle at storage index `index`, if there is one.
+    pub fn material(&self, index: usize) -> Option<usize> {
+        self.material.get(index).map(|&m| m as usize)
+    }
+    /// Contact forces of the last step (N): the sum of every particle–particle and
+    /// particle–wall contact force on each particle; gravity, external forces and the
+    /// fluid terms excluded. The walls' share is [`crate::World::wall_contacts`].
     pub fn contact_forces(&self) -> &[Vec3] {
         &self.force
     }
-    /// Contact torques of the last step (N m).
+    /// Contact torques of the last step (N m), particle and wall contacts.
     pub fn contact_torques(&self) -> &[Vec3] {
         &self.torque
     }

@@ -39,7 +39,10 @@ pub struct TimeStepPolicy {
     pub rayleigh_fraction: f64,
     /// Fraction of the contact time (default 1/25).
     pub contact_fraction: f64,
-    /// Largest expected impact speed (m/s) for the Hertz contact time (default 1).
+    /// Largest expected impact speed (m/s) for the Hertz contact time (default 1 m/s).
+    /// The stable step resolves a contact at this speed with 1/`contact_fraction` steps;
+    /// faster impacts get fewer (t_c ∝ v^(−1/5)): set it to the fastest relative speed a
+    /// scene can make (a jet, a drop height √(2 g h)).
     pub max_impact_speed: f64,
 }
 

@@ -3,8 +3,8 @@
 //!
 //! A wall reports the gap g (m) between a sphere centre c and its surface and the unit
 //! normal n from the surface towards c; the overlap is δ = R − g. Planes and cylinders use
-//! closed forms (a plane costs ≈ 10 ns against ≈ 80 ns for parry's half-space query, see
-//! CRATES.md; the two agree, see the tests). A mesh uses parry's point projection with a
+//! closed forms (a plane costs ≈ 10 ns against ≈ 80 ns for parry's half-space query; the
+//! two agree, see the tests). A mesh uses parry's point projection with a
 //! maximum distance (BVH inside), giving one contact per mesh per sphere: the closest
 //! surface point. Walls translate rigidly at a prescribed velocity (m/s); the contact sees
 //! that velocity. The rigid wall of a material with E = ∞ gives E* = E_p/(1 − ν_p²).
@@ -222,6 +222,27 @@ impl Wall {
                 let d = v.norm();
                 (d > 0.0 && d < max_gap).then(|| (d, v / d))
             }
+        }
+    }
+
+    /// How far a centre lies outside the domain side (m): −g for a plane, d − R for a
+    /// cylinder, 0 when [`Wall::contains`] it (meshes bound no domain: always 0).
+    pub fn distance_outside(&self, c: &Vec3) -> f64 {
+        if self.contains(c) {
+            return 0.0;
+        }
+        let c = c - self.displacement;
+        match &self.shape {
+            WallShape::Plane { point, normal } => -(c - point).dot(normal),
+            WallShape::CylinderInside {
+                point,
+                axis,
+                radius,
+            } => {
+                let rel = c - point;
+                (rel - axis * rel.dot(axis)).norm() - radius
+            }
+            WallShape::Mesh(_) => 0.0,
         }
     }
 

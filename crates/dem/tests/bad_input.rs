@@ -64,26 +64,52 @@ fn relax_policy_pushes_overlapping_pairs_apart() {
 }
 
 #[test]
-fn particle_outside_a_wall_is_an_error() {
+fn particle_outside_a_wall_is_refused_when_added() {
     let mut w = glass_world(OverlapPolicy::Error);
     for wall in Wall::box_inside(Vec3::zeros(), Vec3::repeat(0.01), 0).unwrap() {
         w.add_wall(wall).unwrap();
     }
-    let id = w
-        .add_particle(ParticleSpec::at_rest(
-            Vec3::new(0.005, 0.005, 0.02),
-            1e-3,
-            0,
-        ))
-        .unwrap();
-    w.set_time_step(1e-8, SubCycling::Refuse).unwrap();
-    match w.step() {
-        Err(DemError::OutsideWall { id: got, wall, .. }) => {
-            assert_eq!(got, id);
+    // 0.02 − 0.01 = 0.01 m above the top plane (max z, the sixth wall).
+    let spec = ParticleSpec::at_rest(Vec3::new(0.005, 0.005, 0.02), 1e-3, 0);
+    match w.add_particle(spec) {
+        Err(DemError::OutsideWall {
+            id, wall, distance, ..
+        }) => {
+            assert_eq!(id, 0, "the id the particle would have had");
             assert_eq!(wall, 5, "the top plane (max z)");
+            // 0.02 − 0.01 in floating point: exact to a unit in the last place.
+            assert!((distance - 0.01).abs() < 1e-15, "distance {distance}");
         }
         other => panic!("expected OutsideWall, got {other:?}"),
     }
+    assert!(w.particles().is_empty(), "the refused particle is not kept");
+    // A wall that would leave an existing particle outside is refused the same way.
+    let inside = ParticleSpec::at_rest(Vec3::new(0.005, 0.005, 0.005), 1e-3, 0);
+    let id = w.add_particle(inside).unwrap();
+    let ceiling = Wall::plane(Vec3::new(0.0, 0.0, 0.004), -Vec3::z(), 0).unwrap();
+    match w.add_wall(ceiling) {
+        Err(DemError::OutsideWall {
+            id: got,
+            wall,
+            distance,
+            ..
+        }) => {
+            assert_eq!(got, id);
+            assert_eq!(wall, 6, "the index the wall would have had");
+            assert!((distance - 0.001).abs() < 1e-15, "distance {distance}");
+        }
+        other => panic!("expected OutsideWall, got {other:?}"),
+    }
+    assert_eq!(w.walls().len(), 6, "the refused wall is not kept");
+}
+
+#[test]
+fn a_cylinder_wall_reports_how_far_outside_a_centre_lies() {
+    let cyl = Wall::cylinder_inside(Vec3::zeros(), Vec3::z(), 0.01, 0).unwrap();
+    assert_eq!(cyl.distance_outside(&Vec3::new(0.005, 0.0, 1.0)), 0.0);
+    // 0.013 − 0.01 from the axis, exact to rounding of the radial norm.
+    let d = cyl.distance_outside(&Vec3::new(0.0, 0.013, -2.0));
+    assert!((d - 0.003).abs() < 1e-15, "{d}");
 }
 
 #[test]

@@ -10,7 +10,11 @@ use sluice_dem::*;
 fn elastic_frictionless_gas_conserves_energy() {
     // 200 spheres, e = 1, μ = 0, no gravity, 5000 steps at half the stable step. Velocity
     // Verlet is symplectic: the energy error oscillates with O(h²) during contacts and
-    // does not drift; 1e-4 relative is the acceptance bound of the issue.
+    // does not drift. At half the stable step (about 50 steps a contact) that error is of
+    // order (1/50)² = 4e-4 of the energy of the pairs in contact, a few of the 200
+    // spheres at a time, so it stays below 1e-4 of the total; a first-order scheme would
+    // gain or lose O(1/50) of each colliding pair's energy per collision, and the
+    // hundreds of collisions of the run would carry it far past 1e-4.
     let law = ContactLaw::new(
         NormalModel::Hertz,
         DampingModel::Tsuji,

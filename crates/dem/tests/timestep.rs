@@ -66,3 +66,39 @@ fn a_smaller_particle_added_later_revalidates_the_step() {
     assert!(matches!(w.step(), Err(DemError::TimeStepTooLarge { .. })));
     let _ = mat(1.0, 0.2, 1.0, 1.0, 0.0);
 }
+
+#[test]
+fn an_empty_world_says_its_step_limits_wait_for_particles() {
+    let law = ContactLaw::hertz_mindlin();
+    let table = MaterialTable::for_law(vec![Material::glass()], &law).unwrap();
+    let mut w = World::new(table, law, WorldParams::default()).unwrap();
+    // No particle: no Rayleigh time and no contact time to bound the step.
+    let lim = w.step_limits();
+    assert!(lim.stable.is_infinite() && lim.rayleigh.is_infinite() && lim.contact.is_infinite());
+    let err = w.set_time_step(lim.stable, SubCycling::Refuse).unwrap_err();
+    let text = err.to_string();
+    assert!(text.contains("no particles yet"), "{text}");
+    assert!(matches!(
+        err,
+        DemError::InvalidParameter {
+            name: "time step",
+            ..
+        }
+    ));
+    // Once a bead is in, the same call gives a finite stable step and is accepted.
+    w.add_particle(ParticleSpec::at_rest(Vec3::zeros(), 1.25e-3, 0))
+        .unwrap();
+    let dt = w.step_limits().stable;
+    assert!(dt.is_finite() && dt > 0.0);
+    assert_eq!(w.set_time_step(dt, SubCycling::Refuse).unwrap(), dt);
+}
+
+#[test]
+fn a_table_solved_for_another_damping_is_refused_naming_the_fix() {
+    let law = ContactLaw::hertz_mindlin();
+    let table = MaterialTable::new(vec![Material::glass()], DampingModel::None).unwrap();
+    let err = World::new(table, law, WorldParams::default())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("MaterialTable::for_law"), "{err}");
+}

@@ -21,8 +21,8 @@ fn plane_fast_path_agrees_with_parry_half_space() {
         let (gap, normal) = wall
             .gap(&c, r)
             .map_or((f64::INFINITY, Vec3::zeros()), |g| g);
-        // parry: HalfSpace FIRST (CRATES.md pitfall); its normal points out of the solid,
-        // i.e. into our domain.
+        // parry: the HalfSpace must be the first shape of `contact` (its normal is then the
+        // one reported); it points out of the solid, i.e. into our domain.
         let hs = HalfSpace::new(Vector::new(n.x, n.y, n.z));
         let contact = parry3d_f64::query::contact(
             &Pose::from_translation(Vector::new(p0.x, p0.y, p0.z)),

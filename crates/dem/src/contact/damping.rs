@@ -5,10 +5,13 @@
 //!   t = T τ, L/T = v₀, T = √(m*/k_n) L^{−1/4}, the impact obeys the parameter-free
 //!   oscillator x″ = −x^{3/2} − α x^{1/4} x′, x(0) = 0, x′(0) = 1, so e depends on α only.
 //!   This module integrates that ODE (classical RK4, step 5·10⁻⁵, end point located by
-//!   linear interpolation) and inverts e(α) by bisection: the *exact* α, not the common
-//!   √5 |ln e|/√(π² + ln² e) approximation. Because the total normal force is clipped at
-//!   zero (no attraction), the contact ends when the force vanishes, and α is solved
-//!   for that ("noattr" column of `validation/dem_damping_vs_restitution.csv` of the sluice repository).
+//!   linear interpolation; ≈ 5 ms an integration in a release build) and inverts e(α)
+//!   by a 40-step bisection, whose decisions an Illinois regula falsi makes for all but
+//!   a few midpoints, so a solve costs about ten integrations (≈ 50 ms): the *exact* α,
+//!   not the common √5 |ln e|/√(π² + ln² e) approximation. Because the total normal force
+//!   is clipped at zero (no attraction), the contact ends when the force vanishes, and α
+//!   is solved for that (the "noattr" column of `tests/data/dem_damping_vs_restitution.csv`
+//!   in this crate).
 //! - **Linear dashpot** for the linear spring: F_d = −2ζ √(m* k) v_n. The textbook
 //!   ζ = −ln e / √(π² + ln² e) ([`linear_zeta`]) is exact only for the *unclipped*
 //!   oscillator; with the force clipped at zero the contact ends early and e comes out
@@ -146,23 +149,99 @@ pub fn tsuji_alpha(e: f64) -> f64 {
     bisect_decreasing(e, tsuji_restitution)
 }
 
+/// Bisection steps on the bracket: the result lies within 2⁻⁴¹ of the bracket's width
+/// (4.5·10⁻¹³ for [0, 1]) of the root of the computed e(c).
+const BISECTION_STEPS: usize = 40;
+
 /// The coefficient c ≥ 0 with `restitution(c)` = `e`, for a restitution decreasing in c.
+///
+/// The result is defined as that of [`BISECTION_STEPS`] bisection steps on the bracket
+/// [2^(k−1), 2^k] (or [0, 1]) that holds the root: the midpoint of the last interval.
+/// Each bisection step only needs the sign of `restitution(mid) − e`, so an
+/// Illinois regula falsi (Dowell & Jarratt 1971, BIT 11:168) first closes a bracket
+/// [a, b] round the root, with `restitution(a) > e ≥ restitution(b)`, in about 10
+/// integrations; the bisection steps are then replayed, deciding every midpoint outside
+/// (a, b) from the bracket (e(c) decreases) and integrating only those inside it. The
+/// decisions, hence the result, are those of the plain bisection bit for bit wherever the
+/// computed e(c) is monotone, at about a quarter of its 40 integrations (a test compares
+/// the two).
 fn bisect_decreasing(e: f64, restitution: fn(f64) -> f64) -> f64 {
     if e >= 1.0 {
         return 0.0;
     }
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    while restitution(hi) > e && hi < 1e3 {
-        lo = hi;
+    // e(0) = 1: the undamped oscillator rebounds at its entry speed.
+    let (mut f_lo, mut f_hi) = (1.0, restitution(hi));
+    while f_hi > e && hi < 1e3 {
+        (lo, f_lo) = (hi, f_hi);
         hi *= 2.0;
+        f_hi = restitution(hi);
     }
-    for _ in 0..40 {
+    // Narrower than the last bisection interval, the bracket leaves at most a couple of
+    // midpoints to integrate.
+    let resolution = (hi - lo) * 0.5f64.powi(BISECTION_STEPS as i32 + 1);
+    let (mut a, mut b) =
+        illinois_bracket(e, restitution, (lo, f_lo - e), (hi, f_hi - e), resolution);
+    for _ in 0..BISECTION_STEPS {
         let mid = 0.5 * (lo + hi);
-        if restitution(mid) > e {
+        let above = if mid <= a {
+            true
+        } else if mid >= b {
+            false
+        } else {
+            let above = restitution(mid) > e;
+            if above {
+                a = mid;
+            } else {
+                b = mid;
+            }
+            above
+        };
+        if above {
             lo = mid;
         } else {
             hi = mid;
         }
     }
     0.5 * (lo + hi)
+}
+
+/// Narrows the bracket (a, b) of e(c) = `e`, given the residuals e(a) − e > 0 ≥
+/// e(b) − e (`ga`, `gb`), by the Illinois variant of regula falsi, which halves the
+/// residual of an end point kept twice in a row and so converges superlinearly (order
+/// ≈ 1.44) without stalling; stops once the bracket is narrower than `width` or after 30
+/// integrations, and returns the narrowed (a, b), still with e(a) > e ≥ e(b).
+fn illinois_bracket(
+    e: f64,
+    restitution: fn(f64) -> f64,
+    (mut a, mut ga): (f64, f64),
+    (mut b, mut gb): (f64, f64),
+    width: f64,
+) -> (f64, f64) {
+    // Which end the last step moved: 1 for a, −1 for b.
+    let mut side = 0i8;
+    for _ in 0..30 {
+        if b - a <= width {
+            break;
+        }
+        let mut c = b - gb * (b - a) / (gb - ga);
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        let gc = restitution(c) - e;
+        if gc > 0.0 {
+            (a, ga) = (c, gc);
+            if side == 1 {
+                gb *= 0.5;
+            }
+            side = 1;
+        } else {
+            (b, gb) = (c, gc);
+            if side == -1 {
+                ga *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    (a, b)
 }

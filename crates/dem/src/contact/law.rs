@@ -56,7 +56,8 @@ pub struct ContactOutput {
 
 impl ContactLaw {
     /// Hertz + Tsuji + Mindlin (no tangential damping), no rolling resistance: the law
-    /// of the paper.
+    /// of Li & Li (2017, *Particuology*, "Implementation and validation of a
+    /// volume-of-fluid and discrete-element-method combined solver in OpenFOAM").
     pub fn hertz_mindlin() -> ContactLaw {
         ContactLaw {
             normal: NormalModel::Hertz,
