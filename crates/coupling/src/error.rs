@@ -22,6 +22,26 @@ pub enum CouplingError {
     /// domain too full for the floor ε_min).
     #[error(transparent)]
     VoidFraction(#[from] VoidFractionError),
+    /// The floor ε_min moved more of the particles' volume than the tolerance allows
+    /// ([`crate::UnresolvedCoupler::with_floor_tolerance`]).
+    #[error(
+        "the void fraction's floor moved {moved:.3e} m³ of the particles' {solid:.3e} m³ \
+         ({:.2} %, {cells} cells at the floor) to neighbouring cells, above the tolerance of \
+         {:.2} % (coupling.max_floor_moved_fraction): the cells are too small for the \
+         particles; use the smoothed void fraction or larger cells",
+        100.0 * moved / solid,
+        100.0 * tolerance
+    )]
+    FloorOverflow {
+        /// The solid volume moved (m³).
+        moved: f64,
+        /// The particles' volume in the domain (m³).
+        solid: f64,
+        /// The largest share allowed.
+        tolerance: f64,
+        /// Cells at the floor.
+        cells: usize,
+    },
     /// A field operation failed (a field on another grid).
     #[error(transparent)]
     Mesh(#[from] MeshError),

@@ -23,6 +23,7 @@ mod coupler;
 pub mod drag;
 mod error;
 pub mod faces;
+pub mod lift;
 mod momentum;
 mod state;
 mod step;

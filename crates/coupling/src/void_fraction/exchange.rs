@@ -173,23 +173,15 @@ impl ParticleExchange {
     pub fn gather(&mut self, field: &CellField, out: &mut [Real]) -> Result<(), VoidFractionError> {
         self.check_grid(field.grid(), "gather")?;
         self.check_len(out.len(), "gather")?;
+        // The interior in linear cell order: the map's cells index it directly.
+        let grid = field.grid();
+        self.buffer.resize(grid.cell_count(), 0.0);
+        read_interior(field, &mut self.buffer);
         if self.kernel.smooths() {
-            let grid = field.grid();
-            self.buffer.resize(grid.cell_count(), 0.0);
-            read_interior(field, &mut self.buffer);
             self.kernel.smooth(grid, &mut self.buffer, &mut self.work);
-            let buffer = &self.buffer;
-            self.map.gather_with(|c| buffer[c], out);
-        } else {
-            let grid = field.grid();
-            self.map.gather_with(
-                |c| {
-                    let [i, j, k] = grid.ijk(c);
-                    field.get(i as isize, j as isize, k as isize)
-                },
-                out,
-            );
         }
+        let buffer = &self.buffer;
+        self.map.gather_with(|c| buffer[c], out);
         Ok(())
     }
 
