@@ -1,9 +1,10 @@
-//! `cargo xtask bench`: throughput figures of the hot kernels and whole steps, each
+//! The runner of `cargo xtask bench`: throughput figures of the hot kernels and whole steps, each
 //! with 1 and 2 threads, with ratios against a baseline measured in the same run (the
 //! machines are shared and noisy: compare ratios, not seconds).
 
 use serde::Serialize;
-use std::time::Instant;
+use sluice_plot::{Chart, Series};
+use sluice_validation::bench::time_per_call;
 
 /// One throughput figure.
 #[derive(Clone, Debug, Serialize)]
@@ -23,63 +24,6 @@ pub struct Throughput {
     /// `value` against the run's memory-bandwidth baseline, in items per streamed
     /// `f64` triad element: a machine-independent figure of merit.
     pub per_baseline: f64,
-}
-
-/// One raw figure of a benchmark run, before thread speed-ups and baselines.
-#[derive(Clone, Debug)]
-pub struct Figure {
-    /// What was run, e.g. `laplacian 2d-256²`.
-    pub name: String,
-    /// Problem size (cells, particles).
-    pub size: f64,
-    /// Work items per second.
-    pub value: f64,
-    /// Unit of `value`.
-    pub unit: &'static str,
-}
-
-/// What a benchmark returns.
-pub type BenchResult = Result<Vec<Figure>, String>;
-
-/// A registered benchmark.
-pub struct BenchCase {
-    /// `group/name`, e.g. `mesh/laplacian`.
-    pub name: &'static str,
-    /// What it measures.
-    pub description: &'static str,
-    /// Runs the case (inside a local rayon pool of the thread count being measured).
-    pub run: fn(quick: bool) -> BenchResult,
-}
-
-/// Every registered benchmark.
-pub fn all_benches() -> Vec<BenchCase> {
-    let mut b = Vec::new();
-    b.extend(crate::cases::mesh_bench::benches());
-    b.extend(crate::cases::dem_bench::benches());
-    b.extend(crate::cases::fluid_bench::benches());
-    b.extend(crate::cases::interface_bench::benches());
-    b.extend(crate::cases::coupling_bench::benches());
-    b
-}
-
-/// Times `f` until at least `min_s` seconds and `min_reps` repetitions have passed,
-/// and returns the median seconds per call over batches.
-pub fn time_per_call(min_s: f64, min_reps: usize, mut f: impl FnMut()) -> f64 {
-    f(); // warm up caches and lazy allocation
-    let mut samples = Vec::new();
-    let start = Instant::now();
-    let mut reps = 0usize;
-    while reps < min_reps || start.elapsed().as_secs_f64() < min_s {
-        let t = Instant::now();
-        f();
-        samples.push(t.elapsed().as_secs_f64());
-        reps += 1;
-        if reps > 100_000 {
-            break;
-        }
-    }
-    samples.sort_by(|a, b| a.total_cmp(b));
-    samples[samples.len() / 2]
 }
 
 /// Runs `f` in a local rayon pool of `threads` threads.
@@ -108,12 +52,74 @@ pub fn baseline_triad() -> f64 {
     n as f64 / t
 }
 
-/// CPU time of the calling thread (s), from Linux's `/proc/thread-self/schedstat` (its
-/// first field is the time on the CPU in ns); `None` where that file does not exist.
-/// Used to compare with other programs' CPU times on a shared machine, where wall time
-/// also counts the time other jobs held the core.
-pub fn thread_cpu_seconds() -> Option<f64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(ns * 1e-9)
+/// Charts of the benchmark figures: throughput against problem size, one series per
+/// benchmark and thread count; figures whose unit ends in "against wall time" (an
+/// error at the wall time of its run) are charted error against time.
+pub fn bench_charts(figures: &[Throughput]) -> Vec<Chart> {
+    let mut by_unit: std::collections::BTreeMap<String, Vec<&Throughput>> = Default::default();
+    for f in figures {
+        by_unit.entry(f.unit.clone()).or_default().push(f);
+    }
+    by_unit
+        .into_iter()
+        .map(|(unit, figs)| {
+            // Accuracy-against-cost figures carry their run's wall time as the size, and
+            // are grouped by method (the first word of the figure after the benchmark's
+            // name), not by benchmark.
+            let against_time = unit.ends_with("against wall time");
+            let mut series: std::collections::BTreeMap<String, Vec<(f64, f64)>> =
+                Default::default();
+            for f in figs {
+                let name = if against_time {
+                    f.name.split_once(": ").map_or(f.name.as_str(), |p| p.1)
+                } else {
+                    f.name.as_str()
+                };
+                let kernel = name.split(' ').next().unwrap_or(name).to_string();
+                series
+                    .entry(format!("{kernel} ({} thr)", f.threads))
+                    .or_default()
+                    .push((f.size, f.value));
+            }
+            let mut stem = String::new();
+            for c in unit.chars() {
+                if c.is_ascii_alphanumeric() {
+                    stem.push(c);
+                } else if !stem.ends_with('_') {
+                    stem.push('_');
+                }
+            }
+            let stem = stem.trim_end_matches('_').to_string();
+            Chart {
+                name: if against_time {
+                    format!("accuracy-{stem}")
+                } else {
+                    format!("throughput-{stem}")
+                },
+                title: if against_time {
+                    unit.clone()
+                } else {
+                    format!("throughput ({unit})")
+                },
+                x_label: if against_time {
+                    "wall time [s]".into()
+                } else {
+                    "problem size [items]".into()
+                },
+                y_label: unit.clone(),
+                log: true,
+                series: series
+                    .into_iter()
+                    .map(|(label, mut points)| {
+                        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                        Series {
+                            label,
+                            points,
+                            line: true,
+                        }
+                    })
+                    .collect(),
+            }
+        })
+        .collect()
 }

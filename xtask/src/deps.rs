@@ -3,17 +3,20 @@
 //!
 //! ```text
 //! sluice → coupling → (vof, dem) ;  vof → mesh ;  io → (mesh, dem, vof) ;  dem → ∅
+//! sluice → plot (optional) ;  validation → (coupling, vof, dem, mesh, plot)
+//! xtask → (validation, plot, io) ;  plot → ∅
 //! ```
 //!
-//! Every edge between sluice packages (normal, dev and build dependencies alike) must
-//! point strictly downward. A crate may name a crate further down directly (coupling
+//! Every edge between the workspace's packages (normal, dev and build dependencies
+//! alike) must point strictly downward. A crate may name a crate further down directly (coupling
 //! uses the mesh), never one beside or above it.
 
 use std::collections::BTreeMap;
 
-/// The sluice packages and the sluice packages each may depend on.
+/// The workspace's packages and the workspace packages each may depend on.
 pub const ALLOWED: &[(&str, &[&str])] = &[
     ("sluice-mesh", &[]),
+    ("sluice-plot", &[]),
     ("sluice-dem", &[]),
     ("sluice-vof", &["sluice-mesh"]),
     ("sluice-io", &["sluice-mesh", "sluice-dem", "sluice-vof"]),
@@ -29,11 +32,24 @@ pub const ALLOWED: &[(&str, &[&str])] = &[
             "sluice-dem",
             "sluice-coupling",
             "sluice-io",
+            "sluice-plot",
         ],
     ),
+    (
+        "sluice-validation",
+        &[
+            "sluice-mesh",
+            "sluice-vof",
+            "sluice-dem",
+            "sluice-coupling",
+            "sluice-plot",
+        ],
+    ),
+    ("xtask", &["sluice-validation", "sluice-plot", "sluice-io"]),
 ];
 
-/// The sluice → sluice dependency edges found in the metadata, per package.
+/// The dependency edges between the workspace's packages found in the metadata, per
+/// package.
 pub fn edges(metadata: &serde_json::Value) -> BTreeMap<String, Vec<(String, String)>> {
     let mut out = BTreeMap::new();
     let Some(packages) = metadata["packages"].as_array() else {
@@ -41,13 +57,13 @@ pub fn edges(metadata: &serde_json::Value) -> BTreeMap<String, Vec<(String, Stri
     };
     for p in packages {
         let name = p["name"].as_str().unwrap_or_default().to_string();
-        if !is_sluice(&name) {
+        if !is_ours(&name) {
             continue;
         }
         let mut deps = Vec::new();
         for d in p["dependencies"].as_array().into_iter().flatten() {
             let dep = d["name"].as_str().unwrap_or_default();
-            if is_sluice(dep) {
+            if is_ours(dep) {
                 let kind = d["kind"].as_str().unwrap_or("normal").to_string();
                 deps.push((dep.to_string(), kind));
             }
@@ -57,11 +73,12 @@ pub fn edges(metadata: &serde_json::Value) -> BTreeMap<String, Vec<(String, Stri
     out
 }
 
-fn is_sluice(name: &str) -> bool {
-    name == "sluice" || name.starts_with("sluice-")
+/// The workspace's own packages: `sluice`, every `sluice-*` and `xtask`.
+fn is_ours(name: &str) -> bool {
+    name == "sluice" || name == "xtask" || name.starts_with("sluice-")
 }
 
-/// Every violation of [`ALLOWED`]: an edge not allowed, a sluice package not in the
+/// Every violation of [`ALLOWED`]: an edge not allowed, a workspace package not in the
 /// table, or a package of the table missing from the workspace.
 pub fn violations(metadata: &serde_json::Value) -> Vec<String> {
     let found = edges(metadata);
@@ -92,7 +109,7 @@ pub fn violations(metadata: &serde_json::Value) -> Vec<String> {
     bad
 }
 
-/// Crates named in ARCHITECTURE.md: each sluice package must appear there, so the
+/// Crates named in ARCHITECTURE.md: each workspace package must appear there, so the
 /// page cannot silently fall behind the tree.
 pub fn architecture_gaps(page: &str) -> Vec<String> {
     ALLOWED

@@ -1,4 +1,6 @@
-//! `cargo xtask`: the project's own tasks.
+//! `cargo xtask`: the project's own tasks. The cases and benchmarks live in
+//! `sluice-validation`; this program parses the arguments, runs what that crate
+//! registers, writes the reports and draws their charts with `sluice-plot`.
 //!
 //! - `cargo xtask validate [--quick] [--case GLOB] [--list]` runs the registered
 //!   verification and validation cases and writes `target/validation/report.json` and
@@ -6,19 +8,23 @@
 //! - `cargo xtask bench [GROUP|GLOB] [--quick]` measures throughput (release build) and
 //!   writes `target/bench/report.json`, `report.md` and charts; `GROUP` is `mesh`, `dem`,
 //!   `fluid`, `interface` or `coupling`, a `GLOB` such as `fluid/interfoam` picks benchmarks by name.
+//! - `cargo xtask compare OLD.json NEW.json [--tol T] [--ignore GLOB]...` lists every
+//!   figure that moved between two validation reports, and the cases and metrics in one
+//!   only; it exits non-zero when anything differs beyond the relative tolerance `T`
+//!   (default 0: bitwise). `--ignore` leaves out metrics (timings) by a glob on
+//!   `case: metric`.
 //! - `cargo xtask deps` checks the dependency direction of ARCHITECTURE.md against
 //!   `cargo metadata`.
 
 mod bench;
-mod cases;
-mod chart;
+mod compare;
 mod deps;
+mod fuzz;
 mod glob;
-mod registry;
 mod report;
 mod workspace;
 
-use registry::Mode;
+use sluice_validation::Mode;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -30,6 +36,10 @@ commands:
   bench [GROUP|GLOB] [--quick]
                  measure throughput (release build); write target/bench/report.{json,md}
                  (GROUP: mesh, dem, fluid; GLOB: e.g. fluid/interfoam)
+  compare OLD.json NEW.json [--tol T] [--ignore GLOB]...
+                 list the figures that moved between two validation reports; fail when
+                 one moved by more than T relative (default 0: bitwise) or a case differs;
+                 --ignore leaves out metrics matching GLOB on 'case: metric' (timings)
   deps           check the crate dependency direction of ARCHITECTURE.md";
 
 fn main() -> ExitCode {
@@ -37,7 +47,9 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("validate") => validate(&args[1..]),
         Some("bench") => bench_cmd(&args[1..]),
+        Some("compare") => compare::run(&args[1..]),
         Some("deps") => deps_cmd(),
+        Some("fuzz") => fuzz::run(&args[1..]),
         Some("help") | Some("--help") | Some("-h") | None => {
             println!("{USAGE}");
             Ok(true)
@@ -72,7 +84,7 @@ fn validate(args: &[String]) -> Result<bool, String> {
             other => return Err(format!("validate: unknown argument '{other}'\n\n{USAGE}")),
         }
     }
-    let cases: Vec<_> = registry::all_cases()
+    let cases: Vec<_> = sluice_validation::all_cases()
         .into_iter()
         .filter(|c| glob::matches(&pattern, c.name) && (mode == Mode::Full || c.quick))
         .collect();
@@ -112,7 +124,7 @@ fn validate(args: &[String]) -> Result<bool, String> {
                 let mut chart_error = None;
                 for chart in &out.charts {
                     let file = format!("{}-{}.png", case.name.replace('/', "-"), chart.name);
-                    match chart::draw(chart, &dir.join(&file)) {
+                    match sluice_plot::draw(chart, &dir.join(&file)) {
                         Ok(()) => charts.push(file),
                         Err(e) => chart_error = Some(format!("chart {}: {e}", chart.name)),
                     }
@@ -205,7 +217,7 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
             other => return Err(format!("bench: unknown argument '{other}'\n\n{USAGE}")),
         }
     }
-    let benches: Vec<_> = bench::all_benches()
+    let benches: Vec<_> = sluice_validation::bench::all_benches()
         .into_iter()
         .filter(|b| {
             group
@@ -228,7 +240,7 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
         let mut single: std::collections::HashMap<String, f64> = Default::default();
         for threads in [1usize, 2] {
             let rows = bench::with_threads(threads, || (b.run)(quick))??;
-            for bench::Figure {
+            for sluice_validation::bench::Figure {
                 name,
                 size,
                 value,
@@ -266,7 +278,7 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
             .map_err(|e| e.to_string())?
             .as_bytes(),
     )?;
-    let charts = cases::bench_charts(&figures);
+    let charts = bench::bench_charts(&figures);
     let mut md = format!(
         "# sluice benchmarks\n\nCommit `{}`. Baseline (same run): STREAM-like triad, {:.3e} elements/s on 1 thread.\n\n| benchmark | threads | throughput | unit | speed-up | per baseline |\n|---|---|---|---|---|---|\n",
         workspace::commit(),
@@ -280,7 +292,7 @@ fn bench_cmd(args: &[String]) -> Result<bool, String> {
     }
     for c in &charts {
         let file = format!("{}.png", c.name);
-        chart::draw(c, &dir.join(&file))?;
+        sluice_plot::draw(c, &dir.join(&file))?;
         md.push_str(&format!("\n![{file}]({file})\n"));
     }
     report::write_atomic(&dir.join("report.md"), md.as_bytes())?;

@@ -1,7 +1,7 @@
 //! The validation report: `report.json` (machine-readable) and `report.md`.
 
-use crate::registry::{Metric, Mode};
 use serde::Serialize;
+use sluice_validation::{Kind, Metric, Mode};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -90,17 +90,18 @@ impl Report {
             if !c.metrics.is_empty() {
                 let _ = writeln!(
                     s,
-                    "| metric | value | unit | reference | window | pass | source |\n|---|---|---|---|---|---|---|"
+                    "| metric | value | unit | reference | window | kind | pass | source |\n|---|---|---|---|---|---|---|---|"
                 );
                 for m in &c.metrics {
                     let _ = writeln!(
                         s,
-                        "| {} | {} | {} | {} | {} | {} | {} |",
+                        "| {} | {} | {} | {} | {} | {} | {} | {} |",
                         m.name,
                         num(m.value),
                         m.unit,
                         m.reference.map(num).unwrap_or_else(|| "—".into()),
                         window(m.lower, m.upper),
+                        kind(m.kind),
                         if m.pass { "yes" } else { "**no**" },
                         m.source.replace('|', "\\|")
                     );
@@ -116,6 +117,16 @@ impl Report {
 
 fn verdict(pass: bool) -> &'static str {
     if pass { "pass" } else { "**FAIL**" }
+}
+
+fn kind(k: Kind) -> &'static str {
+    match k {
+        Kind::Reference => "reference",
+        Kind::Conservation => "conservation",
+        Kind::Order => "order",
+        Kind::Regression => "regression",
+        Kind::Information => "information",
+    }
 }
 
 fn num(v: f64) -> String {
@@ -165,8 +176,8 @@ mod tests {
                 pass: false,
                 error: None,
                 metrics: vec![
-                    Metric::new("order", 1.95, "1", "formula").lower(1.9),
-                    Metric::new("rel-error", 2e-9, "1", "ref")
+                    Metric::new(Kind::Order, "order", 1.95, "1", "formula").lower(1.9),
+                    Metric::new(Kind::Reference, "rel-error", 2e-9, "1", "ref")
                         .reference(0.0)
                         .upper(1e-9),
                 ],
@@ -186,13 +197,27 @@ mod tests {
         assert_eq!(m[1]["pass"], false);
         assert_eq!(m[1]["unit"], "1");
         assert_eq!(m[1]["source"], "ref");
+        assert_eq!(m[0]["kind"], "order");
+        assert_eq!(m[1]["kind"], "reference");
+        assert!(
+            report
+                .markdown()
+                .contains("| order | 1.95 | 1 | — | ≥ 1.9 | order | yes | formula |"),
+            "{}",
+            report.markdown()
+        );
         assert!(!report.pass());
         assert!(report.markdown().contains("**FAIL**"));
     }
 
     #[test]
     fn non_finite_values_fail() {
-        assert!(!Metric::new("x", f64::NAN, "1", "s").upper(1.0).pass);
+        assert!(
+            !Metric::new(Kind::Reference, "x", f64::NAN, "1", "s")
+                .upper(1.0)
+                .pass
+        );
+        assert_eq!(Metric::info("x", 3.0, "1", "s").kind, Kind::Information);
         assert!(!Metric::info("x", f64::INFINITY, "1", "s").pass);
         assert!(Metric::info("x", 3.0, "1", "s").pass);
     }

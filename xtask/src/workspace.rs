@@ -1,6 +1,6 @@
 //! Facts about the workspace read from `cargo metadata` and git.
 
-use std::path::PathBuf;
+pub use sluice_validation::paths::{root, target_dir};
 use std::process::Command;
 
 /// The `cargo metadata` JSON of the workspace (without dependencies' own metadata).
@@ -18,22 +18,6 @@ pub fn metadata() -> Result<serde_json::Value, String> {
         ));
     }
     serde_json::from_slice(&out.stdout).map_err(|e| format!("cargo metadata output: {e}"))
-}
-
-/// The workspace root (the folder above `xtask/`).
-pub fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("."))
-}
-
-/// The target directory: `CARGO_TARGET_DIR` or `<root>/target`.
-pub fn target_dir() -> PathBuf {
-    match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(d) => PathBuf::from(d),
-        None => root().join("target"),
-    }
 }
 
 /// The commit being tested (`git rev-parse HEAD`, with `-dirty` when the tree has

@@ -45,7 +45,6 @@ pub mod error;
 pub mod insert;
 pub mod integrate;
 pub mod material;
-pub mod measure;
 pub mod neighbour;
 mod pair_pass;
 pub mod particles;

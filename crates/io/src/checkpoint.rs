@@ -28,6 +28,7 @@
 //! ```
 
 use std::collections::BTreeMap;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use sluice_mesh::{Field, Location};
@@ -147,6 +148,16 @@ impl Checkpoint {
         }
     }
 
+    /// The array record `name`, of any length.
+    pub fn reals(&self, name: &str) -> Result<&[f64], CheckpointError> {
+        match self.get(name)? {
+            Record::Array(v) => Ok(v),
+            _ => Err(CheckpointError::Record(format!(
+                "'{name}' is not an array record"
+            ))),
+        }
+    }
+
     /// The integer-array record `name`, of any length.
     pub fn integers(&self, name: &str) -> Result<&[u64], CheckpointError> {
         match self.get(name)? {
@@ -202,16 +213,40 @@ impl Checkpoint {
         name: &str,
         field: &mut Field<L>,
     ) -> Result<(), CheckpointError> {
+        self.fill_field(name, field, false)
+    }
+
+    /// As [`Checkpoint::field_into`], refusing a record with an entry that is not
+    /// finite (naming the record and the index, as [`Checkpoint::finite_array`]).
+    pub fn finite_field_into<L: Location>(
+        &self,
+        name: &str,
+        field: &mut Field<L>,
+    ) -> Result<(), CheckpointError> {
+        self.fill_field(name, field, true)
+    }
+
+    fn fill_field<L: Location>(
+        &self,
+        name: &str,
+        field: &mut Field<L>,
+        finite: bool,
+    ) -> Result<(), CheckpointError> {
         let mut ijk = Vec::new();
         field.for_each_interior(|i, _| ijk.push(i));
-        let values = self.array(name, ijk.len())?;
+        let values = if finite {
+            self.finite_array(name, ijk.len())?
+        } else {
+            self.array(name, ijk.len())?
+        };
         for (i, v) in ijk.iter().zip(values) {
             field.set(i[0], i[1], i[2], *v);
         }
         Ok(())
     }
 
-    fn encode(&self) -> Vec<u8> {
+    /// The bytes [`Checkpoint::write`] writes (records, then their FNV-1a checksum).
+    pub fn encode(&self) -> Vec<u8> {
         let mut b = MAGIC.to_vec();
         b.extend((self.records.len() as u64).to_le_bytes());
         for (name, r) in &self.records {
@@ -266,21 +301,61 @@ impl Checkpoint {
         Ok(())
     }
 
-    /// Reads the checkpoint at `path`.
+    /// Reads the checkpoint at `path`: a regular file (its length known before reading,
+    /// so that a device such as `/dev/zero` is refused rather than read without end),
+    /// read to its stated length.
     pub fn read(path: impl AsRef<Path>) -> Result<Checkpoint, CheckpointError> {
         let path = path.as_ref();
-        let bytes = std::fs::read(path).map_err(|source| OutputError::Io {
+        let io = |source| OutputError::Io {
             path: path.to_path_buf(),
             source,
-        })?;
-        decode(&bytes).map_err(|reason| CheckpointError::Corrupt {
+        };
+        let corrupt = |reason: String| CheckpointError::Corrupt {
             path: path.to_path_buf(),
             reason,
-        })
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let meta = file.metadata().map_err(io)?;
+        if !meta.is_file() {
+            return Err(corrupt(
+                "not a regular file (a device, pipe or directory); expected a checkpoint file"
+                    .into(),
+            ));
+        }
+        let mut bytes = Vec::new();
+        file.take(meta.len()).read_to_end(&mut bytes).map_err(io)?;
+        decode(&bytes).map_err(corrupt)
+    }
+
+    /// The array record `name` of `len` entries, each finite: a state the run would
+    /// step from. An entry that is not is refused with the record and its index.
+    pub fn finite_array(&self, name: &str, len: usize) -> Result<&[f64], CheckpointError> {
+        let v = self.array(name, len)?;
+        match v.iter().position(|x| !x.is_finite()) {
+            Some(k) => Err(CheckpointError::Record(format!(
+                "'{name}'[{k}] is {}; expected a finite value",
+                v[k]
+            ))),
+            None => Ok(v),
+        }
+    }
+
+    /// The real record `name`, which must be finite.
+    pub fn finite_real(&self, name: &str) -> Result<f64, CheckpointError> {
+        let v = self.real(name)?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(CheckpointError::Record(format!(
+                "'{name}' is {v}; expected a finite value"
+            )))
+        }
     }
 }
 
-fn fnv1a(bytes: &[u8]) -> u64 {
+/// The FNV-1a 64-bit hash (Fowler, Noll & Vo; offset basis 0xcbf29ce484222325, prime
+/// 0x100000001b3) of `bytes`: the checksum that ends a checkpoint file.
+pub fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
@@ -303,8 +378,9 @@ fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
     }
     let mut at = MAGIC.len();
     let mut take = |n: usize| -> Result<&[u8], String> {
-        let s = body
-            .get(at..at + n)
+        let s = at
+            .checked_add(n)
+            .and_then(|end| body.get(at..end))
             .ok_or_else(|| format!("ends inside a record at byte {at}"))?;
         at += n;
         Ok(s)
@@ -333,7 +409,9 @@ fn decode(bytes: &[u8]) -> Result<Checkpoint, String> {
             }
             k => return Err(format!("record '{name}' has unknown kind {k}")),
         };
-        c.records.insert(name, record);
+        if c.records.insert(name.clone(), record).is_some() {
+            return Err(format!("record '{name}' appears twice"));
+        }
     }
     if at != body.len() {
         return Err(format!("{} bytes after the last record", body.len() - at));

@@ -49,7 +49,7 @@
 //! | `description` | string | `""` |
 //! | `domain` | [`scene::Domain`]: `origin`, `size` (m), `cells` (whole numbers; `ny = 1` is 2-D) | required |
 //! | `fluids` | [`scene::Fluids`]: `liquid`, `gas` (each `(density, viscosity)`), `surface_tension` | no fluid (DEM only) |
-//! | `liquid_regions` | list of [`scene::LiquidRegion`]: `Box(min, max)`, `Sphere(centre, radius)`, `Below(height)` | `[]` (all gas) |
+//! | `liquid_regions` | list of [`scene::LiquidRegion`]: `Box(min, max)`, `Sphere(centre, radius)`, `Below(height)` add liquid, `Gas(shape)` carves gas out, in order | `[]` (all gas) |
 //! | `boundaries` | [`scene::BoundarySpec`]: `default`, `x_min` … `z_max`, `patches` | no-slip walls |
 //! | `materials` | list of [`scene::Material`] | `[]` |
 //! | `particles` | list of [`scene::ParticleSet`]: `Insert(..)`, `Packed(..)`, `List(..)` | `[]` |
@@ -76,13 +76,38 @@
 //! [`Scene::resolve_path`]); `List(material, particles: [(position, diameter,
 //! velocity), …])`.
 //!
+//! Initial regions apply in order, as OpenFOAM's `setFields` does: the domain starts
+//! as gas, each shape fills its inside with liquid, each `Gas(shape)` empties it again;
+//! Hysing's rising bubble is `liquid_regions: [Below(height: 2.0),
+//! Gas(Sphere(centre: (0.5, 0.00625, 0.5), radius: 0.25))]`
+//! (`examples/rising-bubble-2d.ron`, [`scene::is_liquid_at`]).
+//!
 //! Checks after parsing (all problems are reported, each with its line:column):
 //! positive densities, viscosities, diameters, sizes, intervals, end time; σ ≥ 0 and
 //! only with two fluids; cells ≥ 1; 0 < CFL ≤ 1; restitution in (0, 1]; Poisson ratio
 //! in (−1, 0.5); known material names; patches inside their side, on cell faces, not
 //! overlapping, not on periodic sides; periodic sides in pairs; liquid fractions that
-//! match the fluids; regions, probes and particles inside the domain; an inserted set's
-//! solid volume at most 0.64 of its region.
+//! match the fluids; regions, probes and particles inside the domain; a `Gas` region
+//! after a liquid one; probe names unique and without commas, quotes or control
+//! characters (they name the columns of `probes.csv`); finite particle velocities;
+//! listed particles that do not overlap (a cell list, at any count); an inserted set's
+//! solid volume at most 0.64 of its region. [`load_scene`] then reads every packed bed
+//! the scene names and refuses, with the bed's file and line, one without particles,
+//! with a centre outside the domain, or with two particles overlapping by more than
+//! [`scene::PACKED_OVERLAP`] (1 %) of the smaller diameter.
+//!
+//! ## Bounds on what is read
+//!
+//! A scene file is read up to [`scene::MAX_SCENE_BYTES`] (64 MiB) and must be UTF-8 (a
+//! byte-order mark is skipped; UTF-16 and stray bytes are refused with their line and
+//! column). A packed bed is streamed: a line longer than [`scene::MAX_PACKED_LINE`]
+//! (4 KiB) or a text longer than [`scene::MAX_PACKED_BYTES`] (64 MiB, after inflating
+//! gzip) is refused with the file and line, so `/dev/zero` or a gzip bomb fails after a
+//! few kilobytes or at the cap ([`scene::read_packed_bed_with`] takes other bounds). A
+//! checkpoint must be a regular file and is read to its stated length; its records
+//! are taken only when the bytes they claim are there, a record name given twice is
+//! refused, and [`checkpoint::Checkpoint::finite_array`] refuses the non-finite entry of
+//! a state with its record and index.
 //!
 //! ## Output
 //!

@@ -313,6 +313,57 @@ const BAD: &[(&str, &[Expected])] = &[
             ),
         ],
     ),
+    (
+        "26-gas-before-liquid.ron",
+        &[
+            (
+                "liquid_regions[0]",
+                10,
+                9,
+                "a Gas region before any liquid region carves nothing",
+            ),
+            (
+                "liquid_regions[2].centre",
+                12,
+                20,
+                "expected an initial region inside the domain",
+            ),
+        ],
+    ),
+    (
+        "27-probe-names.ron",
+        &[
+            (
+                "output.probes[1].name",
+                9,
+                14,
+                "\"top, centre\" holds ',', which would split or break its columns in probes.csv",
+            ),
+            (
+                "output.probes[2].name",
+                10,
+                14,
+                "\"inlet\" is also the name of probes[0]; expected unique probe names",
+            ),
+        ],
+    ),
+    (
+        "28-listed-particles.ron",
+        &[
+            (
+                "particles[0].particles[0].velocity[1]",
+                10,
+                77,
+                "NaN is not allowed; expected a finite velocity in m/s",
+            ),
+            (
+                "particles[0].particles[2].position",
+                12,
+                14,
+                "this particle overlaps particles[1] (centre distance 3.0000e-3 m < 4.0000e-3 m",
+            ),
+        ],
+    ),
 ];
 
 #[test]
@@ -391,4 +442,47 @@ fn implicit_some_and_syntax_errors() {
     )
     .unwrap_err();
     assert!(err.to_string().contains("domain.size"), "{err}");
+}
+
+#[test]
+fn gas_regions_carve_bubbles_out_of_the_liquid_in_order() {
+    use sluice_io::scene::{LiquidRegion, is_liquid_at};
+    let scene = load_scene(examples_dir().join("rising-bubble-2d.ron")).unwrap();
+    let r = &scene.liquid_regions;
+    assert_eq!(r.len(), 2);
+    assert!(!r[0].is_gas() && r[1].is_gas());
+    // Hysing's bubble: gas inside the circle of radius 0.25 about (0.5, 0.5), liquid
+    // elsewhere in the column.
+    let y = 0.00625;
+    assert!(!is_liquid_at(r, [0.5, y, 0.5]));
+    assert!(!is_liquid_at(r, [0.5 + 0.249, y, 0.5]));
+    assert!(is_liquid_at(r, [0.5 + 0.251, y, 0.5]));
+    assert!(is_liquid_at(r, [0.5, y, 1.5]));
+    // Order matters: a drop placed after the bubble fills part of it again.
+    let drop = LiquidRegion::Sphere {
+        centre: [0.5, y, 0.5],
+        radius: 0.1,
+    };
+    let mut later = r.clone();
+    later.push(drop.clone());
+    assert!(is_liquid_at(&later, [0.5, y, 0.5]));
+    assert!(!is_liquid_at(&later, [0.5 + 0.2, y, 0.5]));
+    let mut earlier = vec![drop];
+    earlier.extend(r.iter().cloned());
+    assert!(!is_liquid_at(&earlier, [0.5, y, 0.5]));
+    // A shape nested twice in Gas is refused by name.
+    let err = parse_scene(
+        "(domain: (size: (1.0, 1.0, 1.0), cells: (4, 4, 4)),
+          fluids: (liquid: (density: 1000.0, viscosity: 1e-3), gas: (density: 1.0, viscosity: 1e-5)),
+          liquid_regions: [Below(height: 1.0), Gas(Gas(Below(height: 0.5)))],
+          end_time: 1.0)",
+        "gas.ron",
+    )
+    .unwrap_err();
+    assert_eq!(err.problems().len(), 1, "{err}");
+    assert_eq!(err.problems()[0].path, "liquid_regions[1]");
+    assert!(
+        err.to_string()
+            .contains("Gas(Gas(..)); expected one shape inside Gas")
+    );
 }

@@ -2,6 +2,7 @@
 //! walls from the domain's sides, particles from the scene's sets).
 
 use crate::RunError;
+use crate::dem_messages::{SetStarts, auto_step_problem, describe, wall_sides};
 use sluice_dem::insert::{Placed, Region, SizeDistribution, Target, insert_random};
 use sluice_dem::{
     ContactLaw, Material, MaterialTable, ParticleSpec, SubCycling, TimeStepPolicy, Vec3, Wall,
@@ -34,6 +35,15 @@ pub fn material(m: &sluice_io::scene::Material) -> Material {
 /// For a world of one's own, [`material`] and [`drag_law`] turn the scene's materials and
 /// drag law into the crates' types.
 pub fn dem_world(scene: &Scene) -> Result<World, RunError> {
+    dem_world_and_sets(scene, "scene").map(|(w, _)| w)
+}
+
+/// [`dem_world`] with the first particle id of each set, for messages in the scene's
+/// terms.
+pub(crate) fn dem_world_and_sets(
+    scene: &Scene,
+    origin: &str,
+) -> Result<(World, SetStarts), RunError> {
     // Rolling resistance (constant directional torque, Ai et al. 2011) when a material
     // asks for it; without it the contact kernel skips the rolling terms.
     let rolling = if scene.materials.iter().any(|m| m.rolling_friction > 0.0) {
@@ -94,6 +104,7 @@ pub fn dem_world(scene: &Scene) -> Result<World, RunError> {
     }
 
     let mut placed_so_far: Vec<Placed> = Vec::new();
+    let mut starts = SetStarts::default();
     for (n, set) in scene.particles.iter().enumerate() {
         let key = format!("particles[{n}]");
         let material = scene
@@ -101,10 +112,24 @@ pub fn dem_world(scene: &Scene) -> Result<World, RunError> {
             .iter()
             .position(|m| m.name == set.material())
             .ok_or_else(|| {
-                RunError::Unsupported(format!(
-                    "{key}.material: unknown material '{}'",
-                    set.material()
-                ))
+                let names: Vec<String> = scene
+                    .materials
+                    .iter()
+                    .map(|m| format!("'{}'", m.name))
+                    .collect();
+                RunError::scene_key(
+                    origin,
+                    &format!("{key}.material"),
+                    format!(
+                        "unknown material '{}'; expected one of the names in materials: {}",
+                        set.material(),
+                        if names.is_empty() {
+                            "(none)".to_string()
+                        } else {
+                            names.join(", ")
+                        }
+                    ),
+                )
             })?;
         let specs: Vec<ParticleSpec> = match set {
             ParticleSet::Insert {
@@ -180,7 +205,11 @@ pub fn dem_world(scene: &Scene) -> Result<World, RunError> {
             ParticleSet::Packed { file, velocity, .. } => {
                 let path = scene.resolve_path(file);
                 let bed = read_packed_bed(&path).map_err(|e| {
-                    RunError::Unsupported(format!("{key}.file: {}: {e}", path.display()))
+                    RunError::scene_key(
+                        origin,
+                        &format!("{key}.file"),
+                        format!("{}: {e}", path.display()),
+                    )
                 })?;
                 bed.into_iter()
                     .map(|p| ParticleSpec {
@@ -197,18 +226,27 @@ pub fn dem_world(scene: &Scene) -> Result<World, RunError> {
                 })
                 .collect(),
         };
+        starts.0.push(world.particles().len() as u64);
         for s in specs {
-            world.add_particle(s).map_err(|e| RunError::dem(&key, e))?;
+            world.add_particle(s).map_err(|e| {
+                RunError::scene_key(origin, &key, describe(&e, &wall_sides(scene), &starts))
+            })?;
         }
     }
 
     let limits = world.step_limits();
     match scene.numerics.dem_dt {
-        DemStep::Auto => world.set_time_step(limits.stable, SubCycling::Refuse),
-        DemStep::Fixed(dt) => world.set_time_step(dt, SubCycling::Refuse),
-    }
-    .map_err(|e| RunError::dem("numerics.dem_dt", e))?;
-    Ok(world)
+        DemStep::Auto => world
+            .set_time_step(limits.stable, SubCycling::Refuse)
+            .map_err(|e| {
+                let (key, message) = auto_step_problem(scene, &world, &e);
+                RunError::scene_key(origin, &key, message)
+            })?,
+        DemStep::Fixed(dt) => world
+            .set_time_step(dt, SubCycling::Refuse)
+            .map_err(|e| RunError::dem("numerics.dem_dt", e))?,
+    };
+    Ok((world, starts))
 }
 
 /// The largest impact speed a scene can produce (m/s), for the DEM's Hertz contact-time
@@ -289,6 +327,7 @@ pub fn drag_law(law: sluice_io::scene::DragLaw) -> Box<dyn sluice_coupling::drag
 /// particle that starts outside the fluid domain.
 pub fn coupler(
     scene: &Scene,
+    origin: &str,
     fluid: &crate::FluidPart,
     world: &World,
 ) -> Result<Box<dyn sluice_coupling::Coupler>, RunError> {
@@ -304,13 +343,17 @@ pub fn coupler(
         .position(|x| (0..3).any(|a| x[a] < lo[a] || x[a] > hi[a]))
     {
         let x = p.positions()[n];
-        return Err(RunError::Unsupported(format!(
-            "particles: particle {} starts at ({:.6}, {:.6}, {:.6}) m, outside the fluid domain {lo:?}..{hi:?} m",
-            p.ids()[n],
-            x.x,
-            x.y,
-            x.z
-        )));
+        return Err(RunError::scene_key(
+            origin,
+            "particles",
+            format!(
+                "particle {} starts at ({:.6}, {:.6}, {:.6}) m, outside the fluid domain {lo:?}..{hi:?} m; expected particles inside domain",
+                p.ids()[n],
+                x.x,
+                x.y,
+                x.z
+            ),
+        ));
     }
     let c = &scene.coupling;
     let on = |name: &str| {
@@ -349,6 +392,6 @@ pub fn coupler(
         liquid_fraction: model.two_phase().map(|m| m.liquid_fraction()),
     };
     let coupler = UnresolvedCoupler::new(params, view)
-        .map_err(|e| RunError::Unsupported(format!("coupling: {e}")))?;
+        .map_err(|e| RunError::scene_key(origin, "coupling", e.to_string()))?;
     Ok(Box::new(coupler))
 }

@@ -17,7 +17,11 @@
 //!   scene names the keys that differ.
 //!
 //! A restart refuses, with the record and the reason, a checkpoint of another format,
-//! another kind of run, another grid or interface scheme, or another particle set.
+//! another kind of run, another grid or interface scheme, or another particle set, and
+//! one whose checksum holds but whose state no run can step from: a field or particle
+//! entry that is not finite (named by record and index), a negative time, a void
+//! fraction outside (0, 1], a radius that is not positive, or a step counter past
+//! [`MAX_STEPS`], which would wrap.
 //! Files of format 1 (fluid runs without particles, written before particles had
 //! checkpoints) are read as fluid runs.
 
@@ -131,7 +135,18 @@ pub(crate) fn read_run(c: &Checkpoint, kind: RunKind) -> Result<RunMeta, Checkpo
             kind.name()
         ));
     }
+    if !(output_time.is_finite() && output_time >= 0.0) {
+        return bad(format!(
+            "the output time is {output_time} s; expected a finite time ≥ 0"
+        ));
+    }
+    // NaN records a run that has taken no step yet; any other value is a step.
     let previous = c.real("control.previous_dt")?;
+    if !(previous.is_nan() || previous.is_finite() && previous > 0.0) {
+        return bad(format!(
+            "'control.previous_dt' is {previous} s; expected a positive finite step (or NaN before the first)"
+        ));
+    }
     Ok(RunMeta {
         kind,
         output_time,
@@ -206,25 +221,49 @@ pub(crate) fn read_flow(
         ));
     }
     let mut liquid_fraction = CellField::zeros(grid);
-    c.field_into("liquid_fraction", &mut liquid_fraction)?;
+    c.finite_field_into("liquid_fraction", &mut liquid_fraction)?;
     let mut velocity = FaceVelocity::zeros(grid);
-    c.field_into("velocity.x", &mut velocity.x)?;
-    c.field_into("velocity.y", &mut velocity.y)?;
-    c.field_into("velocity.z", &mut velocity.z)?;
+    c.finite_field_into("velocity.x", &mut velocity.x)?;
+    c.finite_field_into("velocity.y", &mut velocity.y)?;
+    c.finite_field_into("velocity.z", &mut velocity.z)?;
     let mut pressure = CellField::zeros(grid);
-    c.field_into("pressure", &mut pressure)?;
+    c.finite_field_into("pressure", &mut pressure)?;
+    let time = c.finite_real("time")?;
+    if time < 0.0 {
+        return bad(format!("'time' is {time} s; expected a time ≥ 0"));
+    }
     let state = FlowState {
-        time: c.real("time")?,
-        steps: c.integer("steps")?,
+        time,
+        steps: step_count("steps", c.integer("steps")?)?,
         liquid_fraction,
         velocity,
         pressure,
     };
-    let meta = FlowMeta {
-        scheme,
-        volume0: c.real("liquid_volume0")?,
-    };
+    let volume0 = c.finite_real("liquid_volume0")?;
+    if volume0 < 0.0 {
+        return bad(format!(
+            "'liquid_volume0' is {volume0} m³; expected a volume ≥ 0"
+        ));
+    }
+    let meta = FlowMeta { scheme, volume0 };
     Ok((state, meta))
+}
+
+/// The largest step count a checkpoint may hold: 2⁵³, the last integer an f64 holds
+/// exactly, since the diagnostics series write the count as a real (and a run of a
+/// step a nanosecond would take 104 days to reach it). A count past it is a torn or
+/// forged record, and one at `u64::MAX` would wrap on the next step.
+pub(crate) const MAX_STEPS: u64 = 1 << 53;
+
+/// `steps`, the step counter read from the record `name`, if it is at most
+/// [`MAX_STEPS`].
+pub(crate) fn step_count(name: &str, steps: u64) -> Result<u64, CheckpointError> {
+    if steps > MAX_STEPS {
+        return Err(CheckpointError::Record(format!(
+            "'{name}' is {steps} steps, past 2^53 = {MAX_STEPS}; expected the step count of a run"
+        )));
+    }
+    Ok(steps)
 }
 
 /// The checkpoint a run restarts from, handed to each part to restore itself.

@@ -28,12 +28,15 @@ pub enum RunError {
         /// What the DEM said.
         source: DemError,
     },
-    /// The DEM stopped during the run (the message names the particle).
+    /// The DEM stopped during the run (the message names the particle and its set, or
+    /// the side of the domain).
     #[error(
-        "DEM stopped at t = {time:.6} s after {step} DEM steps: {source}; the last good output is at t = {last_output:.6} s{}",
+        "DEM stopped at t = {time:.6} s after {step} DEM steps: {detail}; the last good output is at t = {last_output:.6} s{}",
         checkpoint_note(*.last_checkpoint)
     )]
     DemStopped {
+        /// What the DEM said, in the scene's terms (sets and sides, not the DEM's API).
+        detail: String,
         /// DEM time (s).
         time: f64,
         /// DEM steps done.
@@ -43,11 +46,46 @@ pub enum RunError {
         /// Time of the last checkpoint (s), if the run writes them.
         last_checkpoint: Option<f64>,
         /// What the DEM said.
-        source: DemError,
+        source: Box<DemError>,
     },
-    /// Writing output failed.
+    /// Output could not be set up (the output directory, a series to open).
     #[error("output: {0}")]
     Output(#[from] OutputError),
+    /// Writing the output of the run failed (a full disk, a refused permission, a short
+    /// write): the message names the file; the files written before are whole.
+    #[error(
+        "writing the output at t = {time:.6} s failed: {source}; the last good output is at t = {last_output:.6} s{}",
+        checkpoint_note(*.last_checkpoint)
+    )]
+    OutputFailed {
+        /// Simulated time of the output (s).
+        time: f64,
+        /// Time of the last output written whole (s; NaN before the first).
+        last_output: f64,
+        /// Time of the last checkpoint (s), if the run writes them.
+        last_checkpoint: Option<f64>,
+        /// What failed, with the file.
+        source: OutputError,
+    },
+    /// Writing a checkpoint failed: the previous checkpoint, if any, is left whole.
+    #[error(
+        "writing the checkpoint {} at t = {time:.6} s failed: {source}{}",
+        path.display(),
+        last_checkpoint.map_or_else(
+            || "; no earlier checkpoint".to_string(),
+            |t| format!("; the checkpoint of t = {t:.6} s is intact (`sluice run --restart` continues from it)")
+        )
+    )]
+    CheckpointFailed {
+        /// The checkpoint file.
+        path: PathBuf,
+        /// Simulated time of the checkpoint (s).
+        time: f64,
+        /// Time of the last checkpoint written whole (s).
+        last_checkpoint: Option<f64>,
+        /// What failed, with the file.
+        source: OutputError,
+    },
     /// The flow solver refused the set-up or a step failed (the message names the
     /// field and cell, or the pressure residual).
     #[error(
@@ -209,6 +247,20 @@ impl RunError {
         )
     }
 
+    /// The scene error of `key` in the scene `origin`: `message` says what is wrong and
+    /// what was expected.
+    pub(crate) fn scene_key(origin: &str, key: &str, message: String) -> RunError {
+        RunError::Scene(sluice_io::SceneError::Invalid {
+            origin: origin.to_string(),
+            problems: vec![sluice_io::scene::Problem {
+                path: key.to_string(),
+                line: 0,
+                column: 0,
+                message,
+            }],
+        })
+    }
+
     pub(crate) fn dem(key: &str, source: DemError) -> RunError {
         RunError::Dem {
             key: key.to_string(),
@@ -216,20 +268,22 @@ impl RunError {
         }
     }
 
-    /// The DEM's failure during the run of `world`, with the last good output and
-    /// checkpoint.
+    /// The DEM's failure during the run of `world` (`detail`: what it said in the
+    /// scene's terms), with the last good output and checkpoint.
     pub(crate) fn dem_stopped(
         world: &sluice_dem::World,
+        detail: String,
         last_output: f64,
         last_checkpoint: Option<f64>,
         source: DemError,
     ) -> RunError {
         RunError::DemStopped {
+            source: Box::new(source),
+            detail,
             time: world.time(),
             step: world.steps(),
             last_output,
             last_checkpoint,
-            source,
         }
     }
 }

@@ -16,7 +16,7 @@ use crate::fluid_solver::{FluidSolver, StepSummary};
 use crate::simulation::fresh_csv;
 use sluice_io::Scene;
 use sluice_io::checkpoint::Checkpoint;
-use sluice_io::output::{CsvSeries, FieldData, VtkSeries};
+use sluice_io::output::{CsvSeries, FieldData, VtkSeries, WriteHook};
 use sluice_io::scene::{Curvature, FieldName, InterfaceScheme, LiquidRegion, Preconditioner};
 use sluice_mesh::{Axis, CellField, Grid, Vec3};
 use sluice_vof::{
@@ -70,13 +70,18 @@ pub(crate) fn binding_limit(limits: &[DtLimit], dt: f64, max_dt: f64) -> &'stati
         .unwrap_or(if dt == max_dt { "max_dt" } else { "growth" })
 }
 
-/// The initial liquid fraction of every cell from the scene's liquid regions (their
-/// union), by [`REGION_SAMPLES`] sub-samples per active axis.
+/// The initial liquid fraction of every cell from the scene's liquid regions, applied
+/// in order (liquid shapes, then `Gas` shapes carved out of them:
+/// [`sluice_io::scene::is_liquid_at`]), by [`REGION_SAMPLES`] sub-samples per active
+/// axis: γ of a cell is the fraction of its equal sub-cells whose centre lies in the
+/// liquid, the midpoint rule for the cell average of the liquid indicator, so it is a
+/// volume fraction in [0, 1] and the liquid volume Σ γ V errs by at most the volume of
+/// the sub-cells that the region boundaries cut.
 pub fn initial_liquid_fraction(grid: &Grid, regions: &[LiquidRegion]) -> CellField {
     let h = grid.spacing();
     let n = Axis::ALL.map(|a| if grid.is_active(a) { REGION_SAMPLES } else { 1 });
     let total = (n[0] * n[1] * n[2]) as f64;
-    let inside = |p: [f64; 3]| regions.iter().any(|r| r.contains(p));
+    let inside = |p: [f64; 3]| sluice_io::scene::is_liquid_at(regions, p);
     CellField::from_fn(grid, |c| {
         let lo = [c.x - 0.5 * h[0], c.y - 0.5 * h[1], c.z - 0.5 * h[2]];
         let mut count = 0usize;
@@ -116,9 +121,11 @@ impl FluidPart {
             Preconditioner::Jacobi => PreconditionerKind::Jacobi,
             Preconditioner::Multigrid => PreconditionerKind::Multigrid,
             Preconditioner::IncompleteCholesky => {
-                return Err(RunError::Unsupported(format!(
-                    "{origin}: numerics.pressure.preconditioner: IncompleteCholesky is not available; expected Jacobi or Multigrid"
-                )));
+                return Err(RunError::scene_key(
+                    origin,
+                    "numerics.pressure.preconditioner",
+                    "IncompleteCholesky is not available; expected Jacobi or Multigrid".into(),
+                ));
             }
         };
         let params = FlowParams {
@@ -155,9 +162,11 @@ impl FluidPart {
                 return FluidPart::assemble(scene, grid, model, origin, output_dir, restore);
             }
             (None, None) => {
-                return Err(RunError::Unsupported(format!(
-                    "{origin}: fluids: neither a liquid nor a gas; expected at least one"
-                )));
+                return Err(RunError::scene_key(
+                    origin,
+                    "fluids",
+                    "neither a liquid nor a gas; expected at least one".into(),
+                ));
             }
         };
         let mixture = Mixture {
@@ -266,10 +275,17 @@ impl FluidPart {
             for (k, p) in scene.output.probes.iter().enumerate() {
                 let point = Vec3::new(p.point[0], p.point[1], p.point[2]);
                 let cell = grid.locate(point).ok_or_else(|| {
-                    RunError::Unsupported(format!(
-                        "{origin}: output.probes[{k}] ({}): point {:?} m is outside the domain",
-                        p.name, p.point
-                    ))
+                    RunError::scene_key(
+                        origin,
+                        &format!("output.probes[{k}].point"),
+                        format!(
+                            "probe '{}' at {:?} m is outside the domain {:?}..{:?} m; expected a point inside it",
+                            p.name,
+                            p.point,
+                            grid.origin(),
+                            grid.max_corner()
+                        ),
+                    )
                 })?;
                 cells.push(cell);
                 names.push((format!("{}_pressure", p.name), "Pa"));
@@ -289,6 +305,15 @@ impl FluidPart {
             probes,
             volume0,
         })
+    }
+
+    /// Every later write of the field series and the probes is admitted first by
+    /// `hook`.
+    pub(crate) fn set_hook(&mut self, hook: &WriteHook) {
+        self.fields_out.set_hook(hook.clone());
+        if let Some((csv, _)) = &mut self.probes {
+            csv.set_hook(hook.clone());
+        }
     }
 
     /// The solver.

@@ -18,6 +18,8 @@ pub struct StepSummary {
     pub pressure_iterations: usize,
     /// Its final relative residual.
     pub pressure_residual: f64,
+    /// Wall time of the pressure solve (s), as the solver measured it.
+    pub pressure_seconds: f64,
     /// How far γ left [0, 1] after transport (0 for one fluid).
     pub gamma_overshoot: f64,
     /// Largest face speed after the step (m/s).
@@ -78,6 +80,7 @@ impl FluidSolver {
                 StepSummary {
                     pressure_iterations: i.pressure.iterations,
                     pressure_residual: i.pressure.residual,
+                    pressure_seconds: i.pressure.seconds,
                     gamma_overshoot: 0.0,
                     max_speed: i.max_speed,
                 }
@@ -87,6 +90,7 @@ impl FluidSolver {
                 StepSummary {
                     pressure_iterations: i.flow.pressure.iterations,
                     pressure_residual: i.flow.pressure.residual,
+                    pressure_seconds: i.flow.pressure.seconds,
                     gamma_overshoot: (-i.interface.min).max(i.interface.max - 1.0).max(0.0),
                     max_speed: i.flow.max_speed,
                 }

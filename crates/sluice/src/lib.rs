@@ -20,17 +20,20 @@
 
 mod build;
 mod checkpoint;
+mod dem_messages;
 pub mod drag_range;
 mod error;
 mod fluid_part;
 mod fluid_solver;
 mod forces;
 mod leftovers;
+mod limits;
 mod particle_part;
 mod plan;
 mod run_control;
 mod simulation;
 pub mod speed_bound;
+pub mod step_watch;
 
 pub use build::{dem_world, drag_law, material};
 pub use checkpoint::flow_checkpoint_path;
@@ -40,10 +43,12 @@ pub use error::RunError;
 pub use fluid_part::{FLOW_DIAGNOSTICS, FluidPart, REGION_SAMPLES, initial_liquid_fraction};
 pub use fluid_solver::{FluidSolver, SINGLE_PHASE, StepSummary};
 pub use forces::{ForceChoice, NEGLIGIBLE_DENSITY_RATIO, coupling_forces, density_ratio};
+pub use limits::{LimitSource, Limits, MAX_OUTPUT_FILES, available_memory, parse_size};
 pub use particle_part::{PARTICLE_DIAGNOSTICS, ParticlePart};
 pub use plan::{
-    BYTES_PER_CELL_COUPLING, BYTES_PER_CELL_FLOW, BYTES_PER_CELL_INTERFACE, BYTES_PER_PARTICLE,
-    CouplingModel, DemModel, FluidModel, Plan, PlanError, check,
+    BYTES_BASE, BYTES_PER_CELL_COUPLING, BYTES_PER_CELL_FLOW, BYTES_PER_CELL_INTERFACE,
+    BYTES_PER_PARTICLE, CouplingModel, DemModel, FluidModel, Plan, PlanError, check, check_within,
+    ghosted_cells, memory_estimate,
 };
 pub use run_control::{RunControl, RunEnd, Timings};
 pub use simulation::{COUPLED_DIAGNOSTICS, DIAGNOSTICS, ParticleProgress, Progress, Simulation};

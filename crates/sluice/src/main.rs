@@ -12,6 +12,8 @@ use cli::args::{Cli, Command};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let quiet = matches!(&cli.command, Some(Command::Run(r)) if r.quiet);
+    cli::logging::init(cli.verbose, quiet);
     match cli
         .command
         .unwrap_or_else(|| Command::Run(Default::default()))
@@ -26,10 +28,11 @@ fn main() -> ExitCode {
                 }
             }
         }
-        Command::Check { scenes } => {
+        Command::Check { scenes, max_memory } => {
             let mut ok = true;
+            let limits = sluice::Limits { max_memory };
             for (n, path) in scenes.iter().enumerate() {
-                match cli::check::check(path, n) {
+                match cli::check::check(path, n, &limits) {
                     Ok(plan) => say(&plan.to_string()),
                     Err(e) => {
                         eprintln!("{e}");

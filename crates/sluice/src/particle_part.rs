@@ -6,10 +6,11 @@
 use crate::RunError;
 use crate::checkpoint::Restore;
 use crate::checkpoint::particles::{restore_world, set_world};
+use crate::dem_messages::{SetStarts, describe, wall_sides};
 use sluice_dem::World;
 use sluice_io::Scene;
 use sluice_io::checkpoint::Checkpoint;
-use sluice_io::output::{ParticleData, VtkSeries};
+use sluice_io::output::{ParticleData, VtkSeries, WriteHook};
 use std::path::Path;
 
 /// Columns of the particle diagnostics, with units: the whole row of a DEM-only run
@@ -25,6 +26,9 @@ pub const PARTICLE_DIAGNOSTICS: [(&str, &str); 5] = [
 /// The particles of a run (module docs).
 pub struct ParticlePart {
     world: World,
+    /// The first particle id of each set and the walls' sides, for messages.
+    sets: SetStarts,
+    walls: Vec<sluice_mesh::Side>,
     particles_out: Option<VtkSeries>,
     lo: [f64; 3],
     hi: [f64; 3],
@@ -36,10 +40,11 @@ impl ParticlePart {
     /// kept up to the checkpoint).
     pub(crate) fn build(
         scene: &Scene,
+        origin: &str,
         output_dir: &Path,
         restore: Option<Restore<'_>>,
     ) -> Result<ParticlePart, RunError> {
-        let mut world = crate::build::dem_world(scene)?;
+        let (mut world, sets) = crate::build::dem_world_and_sets(scene, origin)?;
         if let Some(r) = restore {
             restore_world(r.checkpoint, &mut world).map_err(|e| r.failed(e))?;
         }
@@ -56,10 +61,19 @@ impl ParticlePart {
         let grid = scene.grid()?;
         Ok(ParticlePart {
             world,
+            sets,
+            walls: wall_sides(scene),
             particles_out,
             lo: grid.origin(),
             hi: grid.max_corner(),
         })
+    }
+
+    /// Every later write of the particle series is admitted first by `hook`.
+    pub(crate) fn set_hook(&mut self, hook: &WriteHook) {
+        if let Some(series) = &mut self.particles_out {
+            series.set_hook(hook.clone());
+        }
     }
 
     /// The DEM world.
@@ -75,6 +89,28 @@ impl ParticlePart {
     /// The DEM world, to step it.
     pub(crate) fn world_mut(&mut self) -> &mut World {
         &mut self.world
+    }
+
+    /// Steps the world once; a failure is reported with the DEM's message in the
+    /// scene's terms ([`crate::dem_messages`]).
+    pub(crate) fn step(
+        &mut self,
+        last_output: f64,
+        last_checkpoint: Option<f64>,
+    ) -> Result<(), RunError> {
+        let stepped = self.world.step();
+        stepped.map_err(|e| self.stopped(last_output, last_checkpoint, e))
+    }
+
+    /// The run's stop on the DEM error `e`.
+    pub(crate) fn stopped(
+        &self,
+        last_output: f64,
+        last_checkpoint: Option<f64>,
+        e: sluice_dem::DemError,
+    ) -> RunError {
+        let detail = describe(&e, &self.walls, &self.sets);
+        RunError::dem_stopped(&self.world, detail, last_output, last_checkpoint, e)
     }
 
     /// Errors with the first particle outside the domain: it left through an open side.

@@ -6,23 +6,68 @@
 //! positive σ there is no surface tension. A [`Plan`] is that decision, made once from
 //! the scene, with the grid size, particle count and an estimate of the memory.
 
+use crate::Limits;
 use sluice_io::Scene;
 use sluice_io::scene::{Curvature, DemStep, InterfaceScheme, ParticleSet, read_packed_bed};
 use std::fmt;
 
-/// Estimated bytes per fluid cell of a single-phase flow: staggered velocity and its old
-/// value (6 f64), pressure and right-hand side (2), conjugate-gradient work vectors (4),
-/// the 7-point Poisson matrix (7 × (8 + 4) B), multigrid levels (≈ 1/7 of the finest).
-pub const BYTES_PER_CELL_FLOW: f64 = (12.0 * 8.0 + 84.0) * 8.0 / 7.0;
-/// Extra bytes per cell for the interface: γ and its old value, ρ, μ, three face
-/// fluxes, curvature (8 f64).
-pub const BYTES_PER_CELL_INTERFACE: f64 = 8.0 * 8.0;
-/// Extra bytes per cell for coupling: ε and its old value, the drag coefficient and the
-/// three components of the particle momentum source (6 f64).
-pub const BYTES_PER_CELL_COUPLING: f64 = 6.0 * 8.0;
-/// Bytes per particle budgeted for the DEM: state, neighbour list and contact history
-/// (the DEM issue's goal is ≤ 500 B).
-pub const BYTES_PER_PARTICLE: f64 = 500.0;
+/// Bytes per cell (ghost layers along the active axes counted) of a single-phase flow
+/// model: the staggered velocity with its old and predicted values and face
+/// coefficients, pressure, right-hand side and the conjugate-gradient vectors, the
+/// 7-point Poisson operator and its multigrid hierarchy, ρ, μ and ε on cells and faces
+/// — about 80 f64. Measured as the slope of the peak resident memory (`VmHWM`) of
+/// `sluice run` over 40³ and 80³ grids of water: 635 and 640 B per cell.
+pub const BYTES_PER_CELL_FLOW: f64 = 640.0;
+/// Extra bytes per cell for the interface of a gas–liquid flow: γ with its old value
+/// and face fluxes, the limiter's bounds and corrections, the mixture's ρ and μ on
+/// faces and the interface's step limit — about 50 f64; measured as for
+/// [`BYTES_PER_CELL_FLOW`] on the same grids under air: 395 B per cell.
+pub const BYTES_PER_CELL_INTERFACE: f64 = 400.0;
+/// Extra bytes per cell for the coupling: ε with its old value, the particle → cell
+/// and face maps, the drag coefficient and the momentum source on faces, the owed
+/// momentum and the added-mass velocity — about 80 f64; measured as the peak memory
+/// a 40³ gas–liquid run gains with 2,000 beads (less their own): 650 B per cell.
+pub const BYTES_PER_CELL_COUPLING: f64 = 650.0;
+/// Bytes per particle of the DEM: state, forces, the fluid terms, the neighbour list
+/// and contact history; measured as for [`BYTES_PER_CELL_FLOW`] on a bed of 100,000
+/// beads: 666 B per particle.
+pub const BYTES_PER_PARTICLE: f64 = 670.0;
+/// The program itself (code, thread stacks, allocator arenas), measured as the peak
+/// memory of a run of a 4³ grid: 9.3 MiB.
+pub const BYTES_BASE: f64 = 10.0 * 1024.0 * 1024.0;
+
+/// The cells of `cells` with one ghost layer on each side of every active axis (more
+/// than one cell), which every cell field holds.
+pub fn ghosted_cells(cells: [usize; 3]) -> f64 {
+    cells
+        .iter()
+        .map(|&n| if n > 1 { n as f64 + 2.0 } else { n as f64 })
+        .product()
+}
+
+/// The memory a run of `cells` cells takes (bytes): the fluid (`fluid`), its interface
+/// (`interface`), the coupling (`coupled`) and `particles` particles, from the
+/// measured per-cell and per-particle costs above.
+pub fn memory_estimate(
+    cells: [usize; 3],
+    fluid: bool,
+    interface: bool,
+    coupled: bool,
+    particles: f64,
+) -> f64 {
+    let g = ghosted_cells(cells);
+    let mut bytes = BYTES_BASE + particles * BYTES_PER_PARTICLE;
+    if fluid {
+        bytes += g * BYTES_PER_CELL_FLOW;
+    }
+    if interface {
+        bytes += g * BYTES_PER_CELL_INTERFACE;
+    }
+    if coupled {
+        bytes += g * BYTES_PER_CELL_COUPLING;
+    }
+    bytes
+}
 
 /// The fluid model a scene switches on.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,8 +147,11 @@ pub struct Plan {
     pub output_interval: f64,
     /// Checkpoint interval (s), if the scene asks for checkpoints.
     pub checkpoint_interval: Option<f64>,
-    /// Estimated memory of the run (bytes).
+    /// Estimated memory of the run (bytes, [`memory_estimate`]).
     pub memory_bytes: f64,
+    /// Warnings on the scene as a whole, each naming its key (an end time no run
+    /// reaches: [`crate::step_watch::absurd_step_warning`]).
+    pub warnings: Vec<String>,
 }
 
 /// Why a scene cannot be planned.
@@ -120,6 +168,40 @@ pub enum PlanError {
         /// What is wrong and what to choose instead.
         message: String,
     },
+    /// The run would take more memory than the machine has (or `--max-memory` allows).
+    #[error(
+        "domain.cells and particles: the run needs ≈ {} MiB; {} {} MiB (reduce domain.cells or the particle count{})",
+        mib(*.estimate),
+        match set_by { crate::LimitSource::Given => "--max-memory allows", crate::LimitSource::Available => "the machine has available (MemAvailable)" },
+        mib(*.limit),
+        match set_by { crate::LimitSource::Given => ", or raise --max-memory", crate::LimitSource::Available => ", or set --max-memory to override" }
+    )]
+    Memory {
+        /// Estimated bytes ([`memory_estimate`]).
+        estimate: f64,
+        /// The limit (bytes).
+        limit: f64,
+        /// Where the limit came from.
+        set_by: crate::LimitSource,
+    },
+    /// The run would write more output files than [`crate::MAX_OUTPUT_FILES`].
+    #[error(
+        "end_time / output.interval: {} s / {} s makes {files:.3e} output files ({series} series); at most {} are written (expected output.interval ≥ {:e} s, or a shorter end_time)",
+        crate::limits::number(*end_time),
+        crate::limits::number(*interval),
+        crate::MAX_OUTPUT_FILES,
+        end_time * *series as f64 / crate::MAX_OUTPUT_FILES
+    )]
+    OutputFiles {
+        /// Files the run would write.
+        files: f64,
+        /// `end_time` (s).
+        end_time: f64,
+        /// `output.interval` (s).
+        interval: f64,
+        /// VTK series written at each output (at least 1).
+        series: usize,
+    },
     /// A packed-bed file named by the scene cannot be read.
     #[error("{key}: {message}")]
     PackedBed {
@@ -131,11 +213,18 @@ pub enum PlanError {
 }
 
 impl Plan {
-    /// Decides what `scene` models. Packed-bed files are opened and counted, so a
-    /// missing or malformed file is caught here and not an hour into a run.
+    /// Decides what `scene` models, within the machine's memory
+    /// ([`Plan::within`] with [`Limits::default`]).
     pub fn new(scene: &Scene, origin: &str) -> Result<Plan, PlanError> {
+        Plan::within(scene, origin, &Limits::default())
+    }
+
+    /// Decides what `scene` models. Packed-bed files are opened and counted, so a
+    /// missing or malformed file is caught here and not an hour into a run; the memory
+    /// estimate and the number of output files are checked against `limits` before
+    /// anything the size of the grid is allocated.
+    pub fn within(scene: &Scene, origin: &str, limits: &Limits) -> Result<Plan, PlanError> {
         let grid = scene.grid()?;
-        let boundaries = scene.boundaries(&grid)?;
         let fluid = match (scene.has_liquid(), scene.has_gas()) {
             (false, false) => FluidModel::None,
             (true, false) => FluidModel::SinglePhase { phase: "liquid" },
@@ -198,6 +287,19 @@ impl Plan {
                 }
             };
         }
+        let has_fluid = scene.has_fluid();
+        let memory = memory_estimate(
+            grid.cells(),
+            has_fluid,
+            matches!(fluid, FluidModel::TwoPhase { .. }),
+            has_fluid && scene.has_particles(),
+            particles as f64,
+        );
+        limits.check_memory(memory)?;
+        let series = usize::from(has_fluid && !scene.output.fields.is_empty())
+            + usize::from(scene.has_particles() && scene.output.particles);
+        crate::limits::check_output_files(scene.end_time, scene.output.interval, series)?;
+        let boundaries = scene.boundaries(&grid)?;
         let mut kernel_warnings = Vec::new();
         if scene.has_fluid() && scene.has_particles() {
             kernel_warnings = check_coupling(scene, &grid, largest)?;
@@ -247,6 +349,14 @@ impl Plan {
                 .collect(),
             }
         });
+        let warnings = if has_fluid {
+            let speed = crate::speed_bound::physical_speed(scene, &boundaries);
+            crate::step_watch::absurd_step_warning(scene, speed, None)
+                .into_iter()
+                .collect()
+        } else {
+            Vec::new()
+        };
         let mut patches: Vec<String> = sluice_mesh::Side::ALL
             .iter()
             .filter(|&&side| *boundaries.default_kind(side) != sluice_mesh::PatchKind::NoSlipWall)
@@ -258,18 +368,6 @@ impl Plan {
                 .iter()
                 .map(|p| format!("'{}' {} on {}", p.name, p.kind.name(), p.side.name())),
         );
-        let cells = grid.cell_count() as f64;
-        let mut memory = 0.0;
-        if fluid != FluidModel::None {
-            memory += cells * BYTES_PER_CELL_FLOW;
-        }
-        if matches!(fluid, FluidModel::TwoPhase { .. }) {
-            memory += cells * BYTES_PER_CELL_INTERFACE;
-        }
-        if coupling.is_some() {
-            memory += cells * BYTES_PER_CELL_COUPLING;
-        }
-        memory += particles as f64 * BYTES_PER_PARTICLE;
         Ok(Plan {
             origin: origin.to_string(),
             cells: grid.cells(),
@@ -283,6 +381,7 @@ impl Plan {
             output_interval: scene.output.interval,
             checkpoint_interval: scene.output.checkpoint_interval,
             memory_bytes: memory,
+            warnings,
         })
     }
 
@@ -373,6 +472,9 @@ impl fmt::Display for Plan {
                 writeln!(f, "  warning   {w}")?;
             }
         }
+        for w in &self.warnings {
+            writeln!(f, "  warning   {w}")?;
+        }
         if !self.patches.is_empty() {
             writeln!(
                 f,
@@ -380,20 +482,18 @@ impl fmt::Display for Plan {
                 self.patches.join("; ")
             )?;
         }
-        writeln!(f, "  end time  {} s", self.end_time)?;
+        let number = crate::limits::number;
+        writeln!(f, "  end time  {} s", number(self.end_time))?;
         match self.checkpoint_interval {
             Some(c) => writeln!(
                 f,
-                "  output    every {} s, checkpoints every {c} s",
-                self.output_interval
+                "  output    every {} s, checkpoints every {} s",
+                number(self.output_interval),
+                number(c)
             )?,
-            None => writeln!(f, "  output    every {} s", self.output_interval)?,
+            None => writeln!(f, "  output    every {} s", number(self.output_interval))?,
         }
-        write!(
-            f,
-            "  memory    ≈ {:.1} MiB (estimate)",
-            self.memory_bytes / (1024.0 * 1024.0)
-        )
+        write!(f, "  memory    ≈ {} MiB (estimate)", mib(self.memory_bytes))
     }
 }
 
@@ -476,6 +576,23 @@ fn kernel_warning(method: sluice_io::scene::VoidFractionMethod, d: f64, h: f64) 
 /// measured for particles as large as a cell (2–11 % off; 3 diameters within 2.2 %).
 const SMOOTHED_MIN: f64 = 1.0;
 
+/// `bytes` in MiB with a thousands separator, e.g. `502,382`, or to 0.1 MiB below 100.
+fn mib(bytes: f64) -> String {
+    let m = bytes / (1024.0 * 1024.0);
+    if m < 100.0 {
+        return format!("{m:.1}");
+    }
+    let digits = format!("{:.0}", m);
+    let mut out = String::new();
+    for (n, c) in digits.chars().enumerate() {
+        if n > 0 && (digits.len() - n) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// A number to 6 significant figures without trailing zeros.
 fn short(v: f64) -> String {
     let s = format!("{v:.6}");
@@ -484,9 +601,14 @@ fn short(v: f64) -> String {
 }
 
 /// Loads, validates and plans the scene file at `path`: the library form of
-/// `sluice check`.
+/// `sluice check`, within the machine's memory.
 pub fn check(path: impl AsRef<std::path::Path>) -> Result<Plan, PlanError> {
+    check_within(path, &Limits::default())
+}
+
+/// [`check`] within `limits`.
+pub fn check_within(path: impl AsRef<std::path::Path>, limits: &Limits) -> Result<Plan, PlanError> {
     let path = path.as_ref();
     let scene = sluice_io::load_scene(path)?;
-    Plan::new(&scene, &path.display().to_string())
+    Plan::within(&scene, &path.display().to_string(), limits)
 }

@@ -87,8 +87,12 @@ pub enum RunEnd {
 /// it took.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Timings {
-    /// The fluid steps: interface transport, momentum and the pressure projection.
+    /// The fluid steps: interface transport, momentum and the pressure projection
+    /// ([`Timings::pressure`] included).
     pub fluid: Duration,
+    /// Of [`Timings::fluid`], the pressure solves (the conjugate-gradient iterations,
+    /// as the solver times them).
+    pub pressure: Duration,
     /// The DEM steps (sub-cycled inside each fluid step in a coupled run).
     pub dem: Duration,
     /// The coupling: void fraction and drag coefficients, the gather to the particles

@@ -25,12 +25,13 @@ use crate::fluid_part::{FLOW_DIAGNOSTICS, FluidPart, binding_limit};
 use crate::fluid_solver::StepSummary;
 use crate::particle_part::{PARTICLE_DIAGNOSTICS, ParticlePart};
 use crate::run_control::{RunControl, RunEnd, Timings};
-use crate::{FluidModel, FluidSolver, Plan, RunError};
+use crate::step_watch::StepWatch;
+use crate::{FluidModel, FluidSolver, Limits, Plan, RunError};
 use sluice_coupling::{Coupler, FluidView, NoCoupling};
 use sluice_dem::{SubCycling, World};
 use sluice_io::Scene;
 use sluice_io::checkpoint::{Checkpoint, CheckpointError};
-use sluice_io::output::{CsvSeries, OutputError};
+use sluice_io::output::{CsvSeries, OutputError, WriteHook, write_atomic_hooked};
 use sluice_vof::TimeStepControl;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -123,6 +124,10 @@ pub struct Simulation {
     /// The scene's largest physical fluid speed (m/s; 0 without a fluid): a run whose
     /// speed passes [`crate::speed_bound::UNSTABLE_FACTOR`] times it stops.
     physical_speed: f64,
+    /// What every output and checkpoint write passes through.
+    hook: WriteHook,
+    /// The warnings given so far.
+    watch: StepWatch,
 }
 
 /// A CSV series `name` in `output_dir`: opened anew (an earlier run's file removed), or
@@ -152,7 +157,20 @@ impl Simulation {
     /// the scene's output directory, relative to the scene file; an earlier run's series
     /// there is replaced.
     pub fn new(scene: Scene, origin: &str) -> Result<Simulation, RunError> {
-        Simulation::build(scene, origin, None)
+        Simulation::build(scene, origin, None, &Limits::default())
+    }
+
+    /// [`Simulation::new`] (`restart_from` `None`), [`Simulation::restart`] or
+    /// [`Simulation::restart_from`] (`Some` checkpoint file) within `limits`: a scene
+    /// whose memory estimate or output file count passes them is refused before
+    /// anything the size of its grid or particle set is allocated.
+    pub fn within(
+        scene: Scene,
+        origin: &str,
+        restart_from: Option<&Path>,
+        limits: &Limits,
+    ) -> Result<Simulation, RunError> {
+        Simulation::build(scene, origin, restart_from.map(Path::to_path_buf), limits)
     }
 
     /// Builds the run of `scene` continued from the checkpoint in its output directory
@@ -174,6 +192,7 @@ impl Simulation {
             scene,
             origin,
             Some(crate::flow_checkpoint_path(&output_dir)),
+            &Limits::default(),
         )
     }
 
@@ -184,21 +203,29 @@ impl Simulation {
         origin: &str,
         checkpoint: &Path,
     ) -> Result<Simulation, RunError> {
-        Simulation::build(scene, origin, Some(checkpoint.to_path_buf()))
+        Simulation::build(
+            scene,
+            origin,
+            Some(checkpoint.to_path_buf()),
+            &Limits::default(),
+        )
     }
 
     fn build(
         scene: Scene,
         origin: &str,
         restart_from: Option<PathBuf>,
+        limits: &Limits,
     ) -> Result<Simulation, RunError> {
         let restart = restart_from.is_some();
-        let plan = Plan::new(&scene, origin)?;
+        let plan = Plan::within(&scene, origin, limits)?;
         let has_fluid = plan.fluid != FluidModel::None;
         if !has_fluid && plan.dem.is_none() {
-            return Err(RunError::Unsupported(format!(
-                "{origin} has neither a fluid nor particles: nothing to simulate"
-            )));
+            return Err(RunError::scene_key(
+                origin,
+                "fluids",
+                "neither a fluid nor particles: nothing to simulate; expected a liquid or a gas in fluids, or particles".into(),
+            ));
         }
         let output_dir = scene.resolve_path(&scene.output.directory);
         std::fs::create_dir_all(&output_dir).map_err(|e| OutputError::Io {
@@ -272,12 +299,12 @@ impl Simulation {
             None
         };
         let particles = match plan.dem {
-            Some(_) => Some(ParticlePart::build(&scene, &output_dir, restore)?),
+            Some(_) => Some(ParticlePart::build(&scene, origin, &output_dir, restore)?),
             None => None,
         };
         let coupler: Box<dyn Coupler> = match (&mut fluid, &particles) {
             (Some(f), Some(p)) => {
-                let mut c = crate::build::coupler(&scene, f, p.world())?;
+                let mut c = crate::build::coupler(&scene, origin, f, p.world())?;
                 match restore {
                     // The void fraction of the particles as they start, for the liquid
                     // volume and the output at t = 0 (the first step rebuilds it from
@@ -326,6 +353,8 @@ impl Simulation {
         let physical_speed = fluid.as_ref().map_or(0.0, |f| {
             crate::speed_bound::physical_speed(&scene, f.model().flow().boundaries())
         });
+        let dem_dt = particles.as_ref().map(|p| p.world().time_step());
+        crate::step_watch::warn_of_step_count(&scene, physical_speed, dem_dt);
         Ok(Simulation {
             physical_speed,
             control: TimeStepControl::new(scene.numerics.max_dt, 1.2),
@@ -343,7 +372,25 @@ impl Simulation {
             particles,
             coupler,
             diagnostics,
+            hook: WriteHook::none(),
+            watch: StepWatch::default(),
         })
+    }
+
+    /// Every later write of the run's output — field and particle files, their `.pvd`
+    /// collections, the diagnostics and probe series, the checkpoints — is admitted first
+    /// by `hook` ([`sluice_io::output::OutputHook`]), which may fail it as a full disk
+    /// would. A failed write stops the run with [`RunError::OutputFailed`] (or
+    /// [`RunError::CheckpointFailed`]) naming the file; files written before stay whole.
+    pub fn set_output_hook(&mut self, hook: WriteHook) {
+        if let Some(f) = &mut self.fluid {
+            f.set_hook(&hook);
+        }
+        if let Some(p) = &mut self.particles {
+            p.set_hook(&hook);
+        }
+        self.diagnostics.set_hook(hook.clone());
+        self.hook = hook;
     }
 
     /// What the run models.
@@ -476,8 +523,10 @@ impl Simulation {
                     if target - self.time() < dt {
                         dt = target - self.time();
                     } else {
-                        self.last_free = (dt, binding_limit(&limits, dt, max_dt));
+                        let limit = binding_limit(&limits, dt, max_dt);
+                        self.last_free = (dt, limit);
                         self.timings.free_step(dt);
+                        self.watch.free_step(self.time(), dt, limit);
                     }
                     last = Some(self.advance(dt)?);
                     self.last_dt = dt;
@@ -495,15 +544,11 @@ impl Simulation {
                 self.timings.free_step(dt);
                 while self.time() < target - 0.5 * dt {
                     let t0 = Instant::now();
-                    let world = self.particles.as_mut().expect("particles").world_mut();
-                    if let Err(e) = world.step() {
-                        return Err(RunError::dem_stopped(
-                            world,
-                            self.last_output,
-                            self.last_checkpoint,
-                            e,
-                        ));
-                    }
+                    let (last_output, last_checkpoint) = (self.last_output, self.last_checkpoint);
+                    self.particles
+                        .as_mut()
+                        .expect("particles")
+                        .step(last_output, last_checkpoint)?;
                     self.timings.dem += t0.elapsed();
                     self.timings.steps += 1;
                     control.step(self);
@@ -557,7 +602,15 @@ impl Simulation {
         let t0 = Instant::now();
         let speed = self.write_output(info);
         self.timings.output += t0.elapsed();
-        speed
+        speed.map_err(|e| match e {
+            RunError::Output(source) => RunError::OutputFailed {
+                time: self.time(),
+                last_output: self.last_output,
+                last_checkpoint: self.last_checkpoint,
+                source,
+            },
+            e => e,
+        })
     }
 
     /// The progress of the run after an output, `wall` into it.
@@ -620,7 +673,13 @@ impl Simulation {
                     last_checkpoint: self.last_checkpoint,
                 });
             }
-            Ok(s) => s,
+            Ok(s) => {
+                times.pressure += Duration::from_secs_f64(s.pressure_seconds);
+                let max = self.scene.numerics.pressure.max_iterations;
+                self.watch
+                    .pressure(fluid.model().time(), s.pressure_iterations, max);
+                s
+            }
             Err(e) => {
                 fluid.write_residuals(&e);
                 return Err(RunError::Flow {
@@ -633,26 +692,23 @@ impl Simulation {
             }
         };
         if let Some(p) = &mut self.particles {
-            let world = p.world_mut();
             let fail = |e| coupling_failed(fluid, self.last_output, self.last_checkpoint, e);
             self.coupler
-                .to_particles(fluid_view(fluid.model()), world, dt)
+                .to_particles(fluid_view(fluid.model()), p.world_mut(), dt)
                 .map_err(fail)?;
             lap(&mut times.coupling);
             let (last_output, last_checkpoint) = (self.last_output, self.last_checkpoint);
+            let world = p.world_mut();
             let stepped = world
                 .set_time_step(dt, SubCycling::Allow)
                 .and_then(|_| world.step());
             lap(&mut times.dem);
             if let Err(e) = stepped {
-                return Err(RunError::dem_stopped(
-                    world,
-                    last_output,
-                    last_checkpoint,
-                    e,
-                ));
+                return Err(p.stopped(last_output, last_checkpoint, e));
             }
-            self.coupler.after_particles(world, dt).map_err(fail)?;
+            self.coupler
+                .after_particles(p.world_mut(), dt)
+                .map_err(fail)?;
             lap(&mut times.coupling);
         }
         Ok(summary)
@@ -684,8 +740,24 @@ impl Simulation {
         }
         let path = crate::flow_checkpoint_path(&self.output_dir);
         let t0 = Instant::now();
-        c.write(&path)
-            .map_err(|source| RunError::Checkpoint { path, source })?;
+        let dir = self.output_dir.join("checkpoint");
+        let bytes = c.encode();
+        std::fs::create_dir_all(&dir)
+            .map_err(|source| OutputError::Io { path: dir, source })
+            .and_then(|()| {
+                write_atomic_hooked(&path, &self.hook, |w| {
+                    w.write_all(&bytes).map_err(|source| OutputError::Io {
+                        path: path.clone(),
+                        source,
+                    })
+                })
+            })
+            .map_err(|source| RunError::CheckpointFailed {
+                time: self.time(),
+                path,
+                last_checkpoint: self.last_checkpoint,
+                source,
+            })?;
         self.timings.output += t0.elapsed();
         self.last_checkpoint = Some(self.time());
         Ok(())

@@ -120,8 +120,11 @@ fn models_no_more_than_the_scene_needs() {
     assert!(dem_only.coupling.is_none());
     assert_eq!(dem_only.fluid, sluice::FluidModel::None);
     assert_eq!(dem_only.dem.as_ref().unwrap().particles, 100);
-    // Memory: particles only.
-    assert!((dem_only.memory_bytes - 100.0 * sluice::BYTES_PER_PARTICLE).abs() < 1e-9);
+    // Memory: the program and the particles only.
+    assert!(
+        (dem_only.memory_bytes - sluice::BYTES_BASE - 100.0 * sluice::BYTES_PER_PARTICLE).abs()
+            < 1e-6
+    );
 
     let gas_bed = plan(&format!(
         "(domain: (size: (0.1, 0.1, 0.1), cells: (10, 10, 10)), fluids: (gas: (density: 1.2, viscosity: 1.8e-5)), {GLASS} end_time: 1.0)"
@@ -135,7 +138,9 @@ fn models_no_more_than_the_scene_needs() {
             "DEM"
         ]
     );
-    let expected = 1000.0 * (sluice::BYTES_PER_CELL_FLOW + sluice::BYTES_PER_CELL_COUPLING)
+    // Every cell field holds a ghost layer on each side: 12³ cells.
+    let expected = sluice::BYTES_BASE
+        + 12.0_f64.powi(3) * (sluice::BYTES_PER_CELL_FLOW + sluice::BYTES_PER_CELL_COUPLING)
         + 100.0 * sluice::BYTES_PER_PARTICLE;
     assert!((gas_bed.memory_bytes - expected).abs() < 1e-6);
 

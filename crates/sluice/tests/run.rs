@@ -99,8 +99,13 @@ fn scenes_the_loop_cannot_take_are_refused_with_the_reason() {
     let err = Simulation::new(load(&dir, empty), "scene.ron")
         .err()
         .expect("refused");
-    assert!(matches!(err, RunError::Unsupported(_)), "{err}");
-    assert!(err.to_string().contains("nothing to simulate"), "{err}");
+    // A scene error naming the key, not a missing feature.
+    assert!(matches!(err, RunError::Scene(_)) && err.is_input(), "{err}");
+    assert!(
+        err.to_string()
+            .contains("scene.ron:fluids: neither a fluid nor particles: nothing to simulate"),
+        "{err}"
+    );
     let ilu = two_phase_tank("numerics: (pressure: (preconditioner: IncompleteCholesky)),");
     let err = Simulation::new(load(&dir, &ilu), "scene.ron")
         .err()

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::OutputError;
+use super::hook::{Hooked, WriteHook};
 
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
@@ -26,17 +27,32 @@ pub fn write_atomic(
     path: impl AsRef<Path>,
     fill: impl FnOnce(&mut dyn Write) -> Result<(), OutputError>,
 ) -> Result<(), OutputError> {
+    write_atomic_hooked(path, &WriteHook::none(), fill)
+}
+
+/// [`write_atomic`] with every write to the file admitted first by `hook`; a write the
+/// hook fails (or that the file system fails) is reported with `path`, the file being
+/// produced, and leaves `path` as it was.
+pub fn write_atomic_hooked(
+    path: impl AsRef<Path>,
+    hook: &WriteHook,
+    fill: impl FnOnce(&mut dyn Write) -> Result<(), OutputError>,
+) -> Result<(), OutputError> {
     let path = path.as_ref();
     let tmp = temp_name(path);
     let result = (|| {
-        let file = File::create(&tmp).map_err(OutputError::io(&tmp))?;
-        let mut w = BufWriter::new(file);
+        let file = File::create(&tmp).map_err(OutputError::io(path))?;
+        let mut w = BufWriter::new(Hooked {
+            inner: file,
+            path,
+            hook,
+        });
         fill(&mut w)?;
         let file = w.into_inner().map_err(|e| OutputError::Io {
-            path: tmp.clone(),
+            path: path.to_path_buf(),
             source: e.into_error(),
         })?;
-        file.sync_all().map_err(OutputError::io(&tmp))?;
+        file.inner.sync_all().map_err(OutputError::io(path))?;
         std::fs::rename(&tmp, path).map_err(OutputError::io(path))
     })();
     if result.is_err() {

@@ -5,7 +5,7 @@ use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-use super::OutputError;
+use super::{OutputError, WriteHook};
 
 /// An append-only CSV series.
 #[derive(Debug)]
@@ -15,6 +15,7 @@ pub struct CsvSeries {
     /// Per column, whether it is dimensionless (unit `"1"`): its whole values are
     /// counts (steps, iterations, contacts), written without a fraction.
     dimensionless: Vec<bool>,
+    hook: WriteHook,
 }
 
 /// The largest integer every smaller one of which an f64 holds exactly (2⁵³).
@@ -88,6 +89,7 @@ impl CsvSeries {
             path,
             file,
             dimensionless: columns.iter().map(|c| c.1 == "1").collect(),
+            hook: WriteHook::none(),
         })
     }
 
@@ -138,6 +140,11 @@ impl CsvSeries {
         CsvSeries::open(path, columns)
     }
 
+    /// Every later row is admitted first by `hook`.
+    pub fn set_hook(&mut self, hook: WriteHook) {
+        self.hook = hook;
+    }
+
     /// The file.
     pub fn path(&self) -> &Path {
         &self.path
@@ -146,7 +153,9 @@ impl CsvSeries {
     /// Appends one row (one value per column, in the header's order) and flushes it.
     /// Values are written in Rust's shortest round-trip form, so they read back exactly;
     /// a whole value of a dimensionless column (unit `"1"`: a count of steps, iterations
-    /// or contacts) is written as an integer (`2515`, not `2515.0`).
+    /// or contacts) is written as an integer (`2515`, not `2515.0`). A row that fails to
+    /// write (a full disk, a short write) is cut off again, so the file keeps only
+    /// complete rows.
     pub fn append(&mut self, row: &[f64]) -> Result<(), OutputError> {
         if row.len() != self.dimensionless.len() {
             return Err(OutputError::Csv {
@@ -165,10 +174,22 @@ impl CsvSeries {
             .collect::<Vec<_>>()
             .join(",");
         line.push('\n');
-        self.file
-            .write_all(line.as_bytes())
-            .map_err(OutputError::io(&self.path))?;
-        self.file.flush().map_err(OutputError::io(&self.path))
+        let io = OutputError::io(&self.path);
+        let before = self
+            .file
+            .metadata()
+            .map_err(OutputError::io(&self.path))?
+            .len();
+        let written = self
+            .hook
+            .write_all(&self.path, &mut self.file, line.as_bytes())
+            .and_then(|()| self.file.flush());
+        if written.is_err() {
+            // Best effort: a file system that refused the row may refuse this too, and
+            // a torn last row is dropped when the series is opened again.
+            let _ = self.file.set_len(before);
+        }
+        written.map_err(io)
     }
 }
 

@@ -1,5 +1,6 @@
 //! Cell fields as XML VTK ImageData (`.vti`) cell data.
 
+use std::io::Write;
 use std::path::Path;
 
 use sluice_mesh::Grid;
@@ -8,7 +9,7 @@ use vtkio::model::{
 };
 use vtkio::xml::Compressor;
 
-use super::{OutputError, write_atomic};
+use super::{OutputError, WriteHook, write_atomic_hooked};
 
 /// One cell field, over the grid's cells in linear order (x fastest).
 #[derive(Clone, Copy, Debug)]
@@ -38,7 +39,14 @@ pub(crate) fn check_names<'n>(names: impl Iterator<Item = &'n str>) -> Result<()
     Ok(())
 }
 
-pub(crate) fn encode(vtk: Vtk, compress: bool, path: &Path) -> Result<(), OutputError> {
+/// Writes `vtk` as XML at `path` (atomically, through `hook`), zlib-compressed when
+/// `compress`.
+pub(crate) fn encode(
+    vtk: Vtk,
+    compress: bool,
+    path: &Path,
+    hook: &WriteHook,
+) -> Result<(), OutputError> {
     let (compressor, level) = if compress {
         (Compressor::ZLib, 6)
     } else {
@@ -50,12 +58,52 @@ pub(crate) fn encode(vtk: Vtk, compress: bool, path: &Path) -> Result<(), Output
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
-    write_atomic(path, |w| {
-        file.write(w).map_err(|e| OutputError::Vtk {
-            path: path.to_path_buf(),
-            message: e.to_string(),
+    write_atomic_hooked(path, hook, |w| {
+        let mut kept = KeepError {
+            inner: w,
+            error: None,
+        };
+        file.write(&mut kept).map_err(|e| match kept.error.take() {
+            // vtkio's serializer replaces the writer's error by a formatting one: the
+            // file system's own is the one to report.
+            Some(source) => OutputError::Io {
+                path: path.to_path_buf(),
+                source,
+            },
+            None => OutputError::Vtk {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            },
         })
     })
+}
+
+/// A writer that keeps the first error of the writer under it.
+struct KeepError<'a> {
+    inner: &'a mut dyn Write,
+    error: Option<std::io::Error>,
+}
+
+impl KeepError<'_> {
+    fn keep<T>(&mut self, r: std::io::Result<T>) -> std::io::Result<T> {
+        r.inspect_err(|e| {
+            if self.error.is_none() {
+                self.error = Some(std::io::Error::new(e.kind(), e.to_string()));
+            }
+        })
+    }
+}
+
+impl Write for KeepError<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let r = self.inner.write(buf);
+        self.keep(r)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        let r = self.inner.flush();
+        self.keep(r)
+    }
 }
 
 /// Writes `fields` of `grid` as cell data of an XML ImageData file at `path`
@@ -67,6 +115,17 @@ pub fn write_fields_vti(
     grid: &Grid,
     fields: &[(&str, FieldData<'_>)],
     compress: bool,
+) -> Result<(), OutputError> {
+    write_fields_vti_hooked(path, grid, fields, compress, &WriteHook::none())
+}
+
+/// [`write_fields_vti`] with every write admitted first by `hook`.
+pub fn write_fields_vti_hooked(
+    path: impl AsRef<Path>,
+    grid: &Grid,
+    fields: &[(&str, FieldData<'_>)],
+    compress: bool,
+    hook: &WriteHook,
 ) -> Result<(), OutputError> {
     let path = path.as_ref();
     let cells = grid.cell_count();
@@ -108,5 +167,5 @@ pub fn write_fields_vti(
             }))],
         },
     };
-    encode(vtk, compress, path)
+    encode(vtk, compress, path, hook)
 }

@@ -7,8 +7,8 @@ use vtkio::model::{
     Attribute, Attributes, ByteOrder, DataSet, Piece, PolyDataPiece, Version, VertexNumbers, Vtk,
 };
 
-use super::OutputError;
 use super::fields::encode;
+use super::{OutputError, WriteHook};
 
 /// The particle state to write; every slice has one entry per particle.
 #[derive(Clone, Copy, Debug)]
@@ -35,6 +35,16 @@ pub fn write_particles_vtp(
     path: impl AsRef<Path>,
     data: &ParticleData<'_>,
     compress: bool,
+) -> Result<(), OutputError> {
+    write_particles_vtp_hooked(path, data, compress, &WriteHook::none())
+}
+
+/// [`write_particles_vtp`] with every write admitted first by `hook`.
+pub fn write_particles_vtp_hooked(
+    path: impl AsRef<Path>,
+    data: &ParticleData<'_>,
+    compress: bool,
+    hook: &WriteHook,
 ) -> Result<(), OutputError> {
     let path = path.as_ref();
     let n = data.positions.len();
@@ -87,5 +97,5 @@ pub fn write_particles_vtp(
             }))],
         },
     };
-    encode(vtk, compress, path)
+    encode(vtk, compress, path, hook)
 }

@@ -2,13 +2,14 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{OutputError, write_atomic};
+use super::{OutputError, WriteHook, write_atomic_hooked};
 
 /// A `.pvd` collection, rewritten atomically after each added file.
 #[derive(Clone, Debug)]
 pub struct PvdCollection {
     path: PathBuf,
     entries: Vec<(f64, String)>,
+    hook: WriteHook,
 }
 
 impl PvdCollection {
@@ -17,6 +18,7 @@ impl PvdCollection {
         PvdCollection {
             path: path.into(),
             entries: Vec::new(),
+            hook: WriteHook::none(),
         }
     }
 
@@ -36,7 +38,16 @@ impl PvdCollection {
             .into_iter()
             .filter(|e| e.0 <= until)
             .collect();
-        Ok(PvdCollection { path, entries })
+        Ok(PvdCollection {
+            path,
+            entries,
+            hook: WriteHook::none(),
+        })
+    }
+
+    /// Every later write of the collection is admitted first by `hook`.
+    pub fn set_hook(&mut self, hook: WriteHook) {
+        self.hook = hook;
     }
 
     /// Where the collection is written.
@@ -50,16 +61,21 @@ impl PvdCollection {
     }
 
     /// Adds `file` (relative to the `.pvd`'s directory) at `time` (s) and rewrites the
-    /// collection atomically.
+    /// collection atomically; when the rewrite fails the entry is dropped again, so the
+    /// collection stays the one on disk.
     pub fn add(&mut self, time: f64, file: impl Into<String>) -> Result<(), OutputError> {
         self.entries.push((time, file.into()));
-        self.write()
+        let written = self.write();
+        if written.is_err() {
+            self.entries.pop();
+        }
+        written
     }
 
     /// Writes the collection (atomically).
     pub fn write(&self) -> Result<(), OutputError> {
         let path = self.path.clone();
-        write_atomic(&self.path, |w| {
+        write_atomic_hooked(&self.path, &self.hook, |w| {
             let io = OutputError::io(&path);
             let mut s = String::from(
                 "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",

@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use sluice_mesh::Grid;
 
 use super::{
-    FieldData, OutputError, ParticleData, PvdCollection, write_fields_vti, write_particles_vtp,
+    FieldData, OutputError, ParticleData, PvdCollection, WriteHook, write_fields_vti_hooked,
+    write_particles_vtp_hooked,
 };
 
 /// Numbered VTK files `stem_000000.vti` (or `.vtp`) in a directory, listed with their
@@ -18,6 +19,7 @@ pub struct VtkSeries {
     compress: bool,
     pvd: PvdCollection,
     extension: Option<&'static str>,
+    hook: WriteHook,
 }
 
 impl VtkSeries {
@@ -48,7 +50,15 @@ impl VtkSeries {
             compress,
             pvd,
             extension,
+            hook: WriteHook::none(),
         })
+    }
+
+    /// Every later write of the series (its VTK files and its `.pvd`) is admitted
+    /// first by `hook`.
+    pub fn set_hook(&mut self, hook: WriteHook) {
+        self.pvd.set_hook(hook.clone());
+        self.hook = hook;
     }
 
     /// The collection.
@@ -80,7 +90,7 @@ impl VtkSeries {
         fields: &[(&str, FieldData<'_>)],
     ) -> Result<PathBuf, OutputError> {
         let (path, name) = self.next_path("vti")?;
-        write_fields_vti(&path, grid, fields, self.compress)?;
+        write_fields_vti_hooked(&path, grid, fields, self.compress, &self.hook)?;
         self.pvd.add(time, name)?;
         Ok(path)
     }
@@ -92,7 +102,7 @@ impl VtkSeries {
         data: &ParticleData<'_>,
     ) -> Result<PathBuf, OutputError> {
         let (path, name) = self.next_path("vtp")?;
-        write_particles_vtp(&path, data, self.compress)?;
+        write_particles_vtp_hooked(&path, data, self.compress, &self.hook)?;
         self.pvd.add(time, name)?;
         Ok(path)
     }

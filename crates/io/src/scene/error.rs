@@ -54,13 +54,23 @@ pub enum SceneError {
         /// Every problem found, in file order where known.
         problems: Vec<Problem>,
     },
+    /// A packed-bed file the scene names cannot be read, or holds particles the scene
+    /// cannot start from (outside the domain, overlapping); the bed's file and line are
+    /// in `source`.
+    #[error("{key}: {source}")]
+    PackedBed {
+        /// Key path of the file, e.g. `particles[0].file`.
+        key: String,
+        /// What is wrong, with the bed's file and line.
+        source: super::PackedError,
+    },
 }
 
 impl SceneError {
-    /// The problems of an invalid scene (empty for an I/O error).
+    /// The problems of an invalid scene (empty for an I/O error or a packed bed's).
     pub fn problems(&self) -> &[Problem] {
         match self {
-            SceneError::Io { .. } => &[],
+            SceneError::Io { .. } | SceneError::PackedBed { .. } => &[],
             SceneError::Invalid { problems, .. } => problems,
         }
     }

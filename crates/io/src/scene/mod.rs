@@ -7,10 +7,12 @@ mod check;
 mod coupling;
 mod domain;
 mod error;
+mod files;
 mod fluids;
 mod locate;
 mod numerics;
 mod output;
+mod overlap;
 mod packed;
 mod parse;
 mod particles;
@@ -28,15 +30,19 @@ pub use coupling::{
 };
 pub use domain::Domain;
 pub use error::{Problem, SceneError};
+pub use files::PACKED_OVERLAP;
 pub use fluids::{Fluid, Fluids};
 pub use numerics::{Curvature, DemStep, InterfaceScheme, Numerics, Preconditioner, PressureSolver};
 pub use output::{FieldName, Output, Probe};
-pub use packed::{PackedError, PackedParticle, read_packed_bed};
-pub use parse::{load_scene, parse_scene};
+pub use packed::{
+    MAX_PACKED_BYTES, MAX_PACKED_LINE, PackedError, PackedLimits, PackedParticle, read_packed_bed,
+    read_packed_bed_with,
+};
+pub use parse::{MAX_SCENE_BYTES, load_scene, parse_scene};
 pub use particles::{
     Amount, AxisName, Diameter, ListedParticle, MAX_PACKING_FRACTION, Material, ParticleSet, Region,
 };
-pub use regions::LiquidRegion;
+pub use regions::{LiquidRegion, is_liquid_at};
 
 use check::Checker;
 
@@ -54,7 +60,8 @@ pub struct Scene {
     /// Liquid and gas. Default: none (a DEM-only scene).
     #[serde(default)]
     pub fluids: Fluids,
-    /// Regions initially full of liquid. Default none (all gas).
+    /// Where the liquid starts: shapes of liquid and `Gas(shape)` carved out of them,
+    /// applied in order ([`LiquidRegion`]). Default none (all gas).
     #[serde(default)]
     pub liquid_regions: Vec<LiquidRegion>,
     /// Boundary conditions. Default: no-slip walls all round.
@@ -104,6 +111,7 @@ impl Scene {
                     }
                 });
             }
+            regions::check_order(c, &self.liquid_regions);
         });
         if domain_ok {
             c.at("boundaries", |c| {

@@ -49,7 +49,8 @@ impl FieldName {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Probe {
-    /// Name (a CSV column prefix).
+    /// Name (a CSV column prefix): unique among the probes, without commas, double
+    /// quotes or control characters (line breaks), which would break `probes.csv`.
     pub name: String,
     /// Location (m).
     pub point: [f64; 3],
@@ -121,6 +122,12 @@ impl Default for Output {
     }
 }
 
+/// Whether `ch` may stand in a CSV header name unquoted (RFC 4180: a comma, a double
+/// quote or a line break would need quoting, which the series do not do).
+fn csv_safe(ch: char) -> bool {
+    !(ch == ',' || ch == '"' || ch.is_control())
+}
+
 impl Output {
     pub(crate) fn check(&self, c: &mut Checker, domain: &Domain) {
         if self.directory.trim().is_empty() {
@@ -147,6 +154,23 @@ impl Output {
                 c.index(n, |c| {
                     if p.name.trim().is_empty() {
                         c.error("name", "an empty name; expected a probe name");
+                    } else if let Some(bad) = p.name.chars().find(|&ch| !csv_safe(ch)) {
+                        c.error(
+                            "name",
+                            format!(
+                                "{:?} holds {bad:?}, which would split or break its columns in probes.csv; expected a name without commas, quotes or control characters",
+                                p.name
+                            ),
+                        );
+                    }
+                    if let Some(m) = self.probes[..n].iter().position(|q| q.name == p.name) {
+                        c.error(
+                            "name",
+                            format!(
+                                "{:?} is also the name of probes[{m}]; expected unique probe names (they name the columns of probes.csv)",
+                                p.name
+                            ),
+                        );
                     }
                     if !domain.contains(p.point) {
                         c.error(

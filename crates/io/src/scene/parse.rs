@@ -1,6 +1,7 @@
 //! Parsing a scene: RON syntax and types (with serde's key path and ron's position),
 //! then the physical checks of [`Scene::check`] located in the text.
 
+use std::io::Read;
 use std::path::Path;
 
 use ron::error::{Error as RonError, SpannedError};
@@ -16,27 +17,86 @@ fn options() -> ron::Options {
     ron::Options::default().with_default_extension(Extensions::IMPLICIT_SOME)
 }
 
-/// Reads and parses the scene file at `path`; relative paths inside it resolve against
-/// its directory.
+/// The largest scene file read (bytes): 64 MiB, about 900,000 listed particles at 70
+/// bytes each; a larger set belongs in a packed bed, which has its own bound
+/// ([`super::MAX_PACKED_BYTES`]).
+pub const MAX_SCENE_BYTES: u64 = 64 << 20;
+
+/// Reads and parses the scene file at `path` (UTF-8, at most [`MAX_SCENE_BYTES`], a
+/// byte-order mark allowed); relative paths inside it resolve against its directory,
+/// and the packed beds it names are read and checked (every centre inside the domain,
+/// no overlap past [`super::PACKED_OVERLAP`]), a problem with the bed's file and line.
 pub fn load_scene(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+    let origin = path.display().to_string();
+    let io = |source| SceneError::Io {
         path: path.to_path_buf(),
         source,
+    };
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_SCENE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    let text = scene_text(bytes).map_err(|p| SceneError::Invalid {
+        origin: origin.clone(),
+        problems: vec![p],
     })?;
-    let mut scene = parse_scene(&text, &path.display().to_string())?;
+    let mut scene = parse_scene(&text, &origin)?;
     scene.base_dir = Some(
         path.parent()
             .map_or_else(|| Path::new(".").to_path_buf(), Path::to_path_buf),
     );
+    super::files::check_files(&scene)?;
     Ok(scene)
+}
+
+/// The text of a scene file's bytes, or why they are not a scene's text: longer than
+/// [`MAX_SCENE_BYTES`], UTF-16, or not UTF-8 (with the line and column of the first
+/// byte that is not).
+fn scene_text(bytes: Vec<u8>) -> Result<String, Problem> {
+    let whole = |message: String| Problem {
+        path: ".".into(),
+        line: 0,
+        column: 0,
+        message,
+    };
+    if bytes.len() as u64 > MAX_SCENE_BYTES {
+        return Err(whole(format!(
+            "the file is longer than {MAX_SCENE_BYTES} bytes; expected a scene of at most that size (put large particle sets in a packed bed)"
+        )));
+    }
+    if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+        return Err(whole(
+            "the file starts with a UTF-16 byte-order mark; expected UTF-8 text (save it as UTF-8)"
+                .into(),
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let bad = e.as_bytes()[good.len()];
+        // Valid up to `good`, so its text is whole and its lines count.
+        let before = std::str::from_utf8(good).unwrap_or_default();
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        Problem {
+            path: ".".into(),
+            line,
+            column,
+            message: format!("byte 0x{bad:02x} is not UTF-8; expected a UTF-8 text file"),
+        }
+    })
 }
 
 /// Parses and checks a scene from `text`; `origin` names it in messages (a file name).
 ///
 /// A syntax or type error stops parsing and is reported alone; otherwise every
 /// physical problem is reported, each with the line:column of its key.
+/// A UTF-8 byte-order mark at the start of `text` is skipped (editors on Windows write
+/// one; it is not part of the RON text).
 pub fn parse_scene(text: &str, origin: &str) -> Result<Scene, SceneError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let fail = |problems: Vec<Problem>| SceneError::Invalid {
         origin: origin.to_string(),
         problems,

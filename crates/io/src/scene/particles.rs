@@ -423,11 +423,7 @@ impl ParticleSet {
             } => {
                 c.at("diameter", |c| diameter.check(c));
                 c.at("region", |c| region.check(c, domain));
-                for (a, v) in velocity.iter().enumerate() {
-                    c.at("velocity", |c| {
-                        c.index(a, |c| c.finite("", *v, "velocity in m/s"))
-                    });
-                }
+                check_velocity(c, velocity);
                 let solid = match amount {
                     Amount::Count(0) => {
                         c.error("amount", "Count(0); expected at least one particle");
@@ -462,8 +458,10 @@ impl ParticleSet {
             ParticleSet::Packed {
                 file,
                 expected_count,
+                velocity,
                 ..
             } => {
+                check_velocity(c, velocity);
                 if !(file.ends_with(".csv") || file.ends_with(".csv.gz")) {
                     c.error(
                         "file",
@@ -480,41 +478,72 @@ impl ParticleSet {
                 if particles.is_empty() {
                     c.error("particles", "an empty list; expected at least one particle");
                 }
-                c.at("particles", |c| {
-                    for (n, p) in particles.iter().enumerate() {
-                        c.index(n, |c| {
-                            c.positive("diameter", p.diameter, "diameter in m");
-                            if !domain.contains(p.position) {
-                                c.error(
-                                    "position",
-                                    format!(
-                                        "{:?} m is outside the domain {:?}..{:?} m; expected a particle inside the domain",
-                                        p.position,
-                                        domain.origin,
-                                        domain.max_corner()
-                                    ),
-                                );
-                            }
-                            if particles.len() <= 2000 {
-                                for (m, q) in particles[..n].iter().enumerate() {
-                                    let d2: f64 = (0..3).map(|a| (p.position[a] - q.position[a]).powi(2)).sum();
-                                    let r = 0.5 * (p.diameter + q.diameter);
-                                    if d2 < r * r * (1.0 - 1e-9) {
-                                        c.error(
-                                            "position",
-                                            format!(
-                                                "this particle overlaps particles[{m}] (centre distance {:.4e} m < {:.4e} m, the sum of radii); expected non-overlapping particles",
-                                                d2.sqrt(),
-                                                r
-                                            ),
-                                        );
-                                    }
-                                }
-                            }
-                        });
-                    }
-                });
+                c.at("particles", |c| check_list(c, domain, particles));
             }
         }
+    }
+}
+
+/// Each component of the velocity at `velocity` must be finite.
+fn check_velocity(c: &mut Checker, velocity: &[f64; 3]) {
+    c.at("velocity", |c| {
+        for (a, v) in velocity.iter().enumerate() {
+            c.index(a, |c| c.finite("", *v, "velocity in m/s"));
+        }
+    });
+}
+
+/// How deep listed particles may overlap, as a fraction of the smaller diameter: none
+/// beyond the round-off of positions and diameters written in decimal (they are placed
+/// by hand, not settled).
+const LISTED_OVERLAP: f64 = 1e-9;
+
+/// Overlaps reported per particle set; a set with more is reported as such.
+pub(crate) const OVERLAPS_REPORTED: usize = 20;
+
+/// Checks listed particles one by one (diameter, velocity, inside the domain) and for
+/// overlaps among those that pass, by a cell list ([`super::overlap`]) at any count.
+fn check_list(c: &mut Checker, domain: &Domain, particles: &[ListedParticle]) {
+    let mut valid = Vec::with_capacity(particles.len());
+    for (n, p) in particles.iter().enumerate() {
+        c.index(n, |c| {
+            c.positive("diameter", p.diameter, "diameter in m");
+            check_velocity(c, &p.velocity);
+            if !domain.contains(p.position) {
+                c.error(
+                    "position",
+                    format!(
+                        "{:?} m is outside the domain {:?}..{:?} m; expected a particle inside the domain",
+                        p.position,
+                        domain.origin,
+                        domain.max_corner()
+                    ),
+                );
+            } else if p.diameter.is_finite() && p.diameter > 0.0 {
+                valid.push(n);
+            }
+        });
+    }
+    let spheres: Vec<_> = valid
+        .iter()
+        .map(|&n| (particles[n].position, particles[n].diameter))
+        .collect();
+    let (found, more) = super::overlap::overlaps(&spheres, LISTED_OVERLAP, OVERLAPS_REPORTED);
+    for o in &found {
+        c.index(valid[o.later], |c| {
+            c.error(
+                "position",
+                format!(
+                    "this particle overlaps particles[{}] (centre distance {:.4e} m < {:.4e} m, the sum of radii); expected non-overlapping particles",
+                    valid[o.earlier], o.distance, o.contact
+                ),
+            )
+        });
+    }
+    if more {
+        c.error(
+            "",
+            format!("more than {OVERLAPS_REPORTED} pairs of particles overlap (the first are listed); expected non-overlapping particles"),
+        );
     }
 }

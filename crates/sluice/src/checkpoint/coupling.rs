@@ -31,9 +31,9 @@ fn faces(
         return Ok(None);
     }
     let mut v = StaggeredVector::zeros(grid);
-    c.field_into(&format!("{name}.x"), &mut v.x)?;
-    c.field_into(&format!("{name}.y"), &mut v.y)?;
-    c.field_into(&format!("{name}.z"), &mut v.z)?;
+    c.finite_field_into(&format!("{name}.x"), &mut v.x)?;
+    c.finite_field_into(&format!("{name}.y"), &mut v.y)?;
+    c.finite_field_into(&format!("{name}.z"), &mut v.z)?;
     Ok(Some(v))
 }
 
@@ -67,11 +67,23 @@ pub(crate) fn set_coupler(c: &mut Checkpoint, state: &CouplerState) {
 }
 
 /// The coupler state of the coupling records of `c`, on `grid`; errors name the
-/// record.
+/// record, and the entry of a face field that is not finite or of a void fraction
+/// outside (0, 1].
 pub(crate) fn read_coupler(c: &Checkpoint, grid: &Grid) -> Result<CouplerState, CheckpointError> {
     let void_fraction = if c.has(VOID_FRACTION) {
         let mut eps = CellField::filled(grid, 1.0);
-        c.field_into(VOID_FRACTION, &mut eps)?;
+        c.finite_field_into(VOID_FRACTION, &mut eps)?;
+        let mut outside = None;
+        eps.for_each_interior(|i, e| {
+            if outside.is_none() && !(e > 0.0 && e <= 1.0) {
+                outside = Some((i, e));
+            }
+        });
+        if let Some((i, e)) = outside {
+            return Err(CheckpointError::Record(format!(
+                "'{VOID_FRACTION}' is {e} in cell {i:?}; expected a void fraction in (0, 1]"
+            )));
+        }
         Some(eps)
     } else {
         None

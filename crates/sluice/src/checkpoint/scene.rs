@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 
 use sluice_io::Scene;
-use sluice_io::checkpoint::{Checkpoint, CheckpointError};
+use sluice_io::checkpoint::{Checkpoint, CheckpointError, fnv1a};
 
 /// Scene keys a restart may change: when the run ends and how often and where it writes
 /// output. Any other change would continue a state computed under other physics or on
@@ -30,13 +30,6 @@ pub struct SceneRecord {
     pub hash: u64,
     /// The version of the program that wrote the checkpoint.
     pub version: String,
-}
-
-/// FNV-1a 64-bit hash (Fowler, Noll & Vo) of `bytes`.
-pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
 }
 
 /// The canonical JSON of `scene` (its base directory, a property of where the file

@@ -21,6 +21,10 @@ pub struct Cli {
     /// What to do (`run` without one).
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// Print warnings and notes on standard error (-v), debug (-vv) or trace (-vvv)
+    /// messages; without it, errors only, or the level of RUST_LOG
+    #[arg(short, long, action = clap::ArgAction::Count, global = true)]
+    pub verbose: u8,
 }
 
 /// The subcommands.
@@ -35,6 +39,10 @@ pub enum Command {
         /// Scene files (RON)
         #[arg(required = true, value_name = "SCENE.ron")]
         scenes: Vec<PathBuf>,
+        /// Refuse a scene whose memory estimate passes SIZE (bytes, or with a unit: 512M,
+        /// 8G) [default: the machine's available memory, MemAvailable]
+        #[arg(long, value_name = "SIZE", value_parser = sluice::parse_size)]
+        max_memory: Option<f64>,
     },
     /// Print what a checkpoint holds: the scene, time, steps and models
     #[command(after_help = EXIT_CODES)]
@@ -90,6 +98,10 @@ pub struct RunArgs {
     /// included)
     #[arg(long)]
     pub overwrite: bool,
+    /// Refuse to start when the run's memory estimate passes SIZE (bytes, or with a
+    /// unit: 512M, 8G) [default: the machine's available memory, MemAvailable]
+    #[arg(long, value_name = "SIZE", value_parser = sluice::parse_size)]
+    pub max_memory: Option<f64>,
 }
 
 /// A simulated time in seconds: finite and positive.

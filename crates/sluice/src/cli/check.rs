@@ -4,22 +4,33 @@
 
 use std::path::{Path, PathBuf};
 
-use sluice::{Plan, RunError, Simulation};
+use sluice::{Limits, Plan, RunError, Simulation};
 
 /// A scratch output directory for the build of `scene_path`, unique to this process.
 fn scratch(n: usize) -> PathBuf {
     std::env::temp_dir().join(format!("sluice-check-{}-{n}", std::process::id()))
 }
 
-/// Checks the scene at `path` (the `n`-th of the command): its plan, or why it
-/// cannot run.
-pub fn check(path: &Path, n: usize) -> Result<Plan, RunError> {
-    let plan = sluice::check(path)?;
+/// Checks the scene at `path` (the `n`-th of the command) within `limits`: its plan,
+/// or why it cannot run.
+pub fn check(path: &Path, n: usize, limits: &Limits) -> Result<Plan, RunError> {
+    let mut plan = sluice::check_within(path, limits)?;
     let mut scene = sluice::io::load_scene(path)?;
     let dir = scratch(n);
     scene.output.directory = dir.display().to_string();
     let origin = path.display().to_string();
-    let built = Simulation::new(scene, &origin).map(|_| ());
+    let built = Simulation::within(scene, &origin, None, limits);
     let _ = std::fs::remove_dir_all(&dir);
-    built.map(|()| plan)
+    // A DEM-only run's step is the DEM's, known once its world is built.
+    let sim = built?;
+    if sim.model().is_none()
+        && let Some(w) = sluice::step_watch::absurd_step_warning(
+            sim.scene(),
+            0.0,
+            sim.dem().map(|d| d.time_step()),
+        )
+    {
+        plan.warnings.push(w);
+    }
+    Ok(plan)
 }

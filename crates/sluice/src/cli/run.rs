@@ -141,10 +141,13 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
         message: format!("cannot install the SIGINT/SIGTERM handlers: {e}"),
         code: 1,
     })?;
+    let limits = sluice::Limits {
+        max_memory: args.max_memory,
+    };
     let built = match &args.restart {
-        None => Simulation::new(scene, &origin),
-        Some(None) => Simulation::restart(scene, &origin),
-        Some(Some(ckpt)) => Simulation::restart_from(scene, &origin, ckpt),
+        None => Simulation::within(scene, &origin, None, &limits),
+        Some(None) => Simulation::within(scene, &origin, Some(&checkpoint), &limits),
+        Some(Some(ckpt)) => Simulation::within(scene, &origin, Some(ckpt), &limits),
     };
     let mut sim = built.map_err(|e| match e {
         RunError::EndBeforeCheckpoint {
@@ -199,8 +202,15 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
             Ok(ExitCode::SUCCESS)
         }
         RunEnd::Done => {
+            // The chart is a view of the series already written: a failure to draw it
+            // is reported, and the run, whose files are whole, still succeeds.
+            let png = super::summary_png::write_summary_png(sim.output_dir());
             if !args.quiet {
                 say!("{}", summary(&sim, wall, dem_steps));
+                match png {
+                    Ok(p) => say!("  chart      {}", p.display()),
+                    Err(e) => eprintln!("warning: summary.png not drawn: {e}"),
+                }
             }
             Ok(ExitCode::SUCCESS)
         }

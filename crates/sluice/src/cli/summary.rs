@@ -33,8 +33,13 @@ pub fn summary(sim: &Simulation, wall: Duration, dem_steps: u64) -> String {
     for (name, d, note) in [
         (
             "fluid",
-            t.fluid,
-            "interface transport, momentum and the pressure projection",
+            t.fluid.saturating_sub(t.pressure),
+            "interface transport, momentum, pressure coefficients and correction",
+        ),
+        (
+            "pressure",
+            t.pressure,
+            "the pressure solve (conjugate gradients)",
         ),
         ("DEM", t.dem, "contacts and integration"),
         ("coupling", t.coupling, "void fraction, drag and reaction"),
