@@ -49,6 +49,20 @@ pub trait Location:
 pub trait FaceLocation: Location {
     /// The face normal.
     const AXIS: Axis;
+
+    /// The component of `v` on these faces.
+    fn of(v: &StaggeredVector) -> &Field<Self>;
+
+    /// The component of `v` on these faces, mutable.
+    fn of_mut(v: &mut StaggeredVector) -> &mut Field<Self>;
+}
+
+/// A computation on the components along one axis of several staggered vectors (a zip
+/// of them, each picked with [`FaceLocation::of`] or [`FaceLocation::of_mut`]), written
+/// once for the three component types and run by [`StaggeredVector::visit_axes`].
+pub trait AxisVisitor {
+    /// Runs on the components normal to the faces `L`.
+    fn visit<L: FaceLocation>(&mut self);
 }
 
 /// Cell centres.
@@ -82,12 +96,42 @@ impl Location for ZFace {
 }
 impl FaceLocation for XFace {
     const AXIS: Axis = Axis::X;
+
+    #[inline]
+    fn of(v: &StaggeredVector) -> &Field<Self> {
+        &v.x
+    }
+
+    #[inline]
+    fn of_mut(v: &mut StaggeredVector) -> &mut Field<Self> {
+        &mut v.x
+    }
 }
 impl FaceLocation for YFace {
     const AXIS: Axis = Axis::Y;
+
+    #[inline]
+    fn of(v: &StaggeredVector) -> &Field<Self> {
+        &v.y
+    }
+
+    #[inline]
+    fn of_mut(v: &mut StaggeredVector) -> &mut Field<Self> {
+        &mut v.y
+    }
 }
 impl FaceLocation for ZFace {
     const AXIS: Axis = Axis::Z;
+
+    #[inline]
+    fn of(v: &StaggeredVector) -> &Field<Self> {
+        &v.z
+    }
+
+    #[inline]
+    fn of_mut(v: &mut StaggeredVector) -> &mut Field<Self> {
+        &mut v.z
+    }
 }
 
 /// A cell-centred scalar field (pressure, liquid fraction γ, void fraction ε).
@@ -562,5 +606,12 @@ impl StaggeredVector {
     /// The grid of the components.
     pub fn grid(&self) -> &Grid {
         self.x.grid()
+    }
+
+    /// Runs `visitor` on the x, then the y, then the z components.
+    pub fn visit_axes(visitor: &mut impl AxisVisitor) {
+        visitor.visit::<XFace>();
+        visitor.visit::<YFace>();
+        visitor.visit::<ZFace>();
     }
 }

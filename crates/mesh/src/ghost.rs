@@ -52,12 +52,21 @@ pub enum Bc {
     Extrapolate,
 }
 
-/// Pressure: zero gradient at walls and inlets, Dirichlet `pressure` at an outlet.
+/// Pressure: zero gradient at walls and inlets, Dirichlet `pressure` at an outlet (on
+/// an outlet's inflow faces a flow solver lowers it to the total-pressure value, with
+/// [`fill_ghosts_at`]; see [`PatchKind::PressureOutlet`]).
 pub fn pressure_bc(kind: &PatchKind, _side: Side, _t: Real) -> Bc {
     match kind {
         PatchKind::PressureOutlet { pressure, .. } => Bc::Dirichlet(*pressure),
         _ => Bc::Neumann(0.0),
     }
+}
+
+/// Zero normal gradient on every side (periodic sides copy): the rule of a cell
+/// property continued to the boundary unchanged, such as a density, a viscosity, a void
+/// fraction or a curvature.
+pub fn zero_gradient_bc(_kind: &PatchKind, _side: Side, _t: Real) -> Bc {
+    Bc::Neumann(0.0)
 }
 
 /// Liquid fraction γ: zero gradient at walls and outlets, Dirichlet `liquid_fraction` at
@@ -88,7 +97,9 @@ pub fn normal_velocity_bc(kind: &PatchKind, side: Side, t: Real) -> Bc {
 }
 
 /// Velocity component tangential to the side: 0 at no-slip walls and inlets, zero
-/// gradient (no stress) at free-slip walls and outlets.
+/// gradient (no stress) at free-slip walls and outlets. A flow solver that knows the
+/// direction of the flux sets it to 0 on an outlet's inflow faces instead (with
+/// [`fill_ghosts_at`]; see [`PatchKind::PressureOutlet`]).
 pub fn tangential_velocity_bc(kind: &PatchKind, _side: Side, _t: Real) -> Bc {
     match kind {
         PatchKind::NoSlipWall | PatchKind::VelocityInlet { .. } => Bc::Dirichlet(0.0),
@@ -132,6 +143,24 @@ pub fn fill_ghosts<L: Location>(
     t: Real,
     rule: impl Fn(&PatchKind, Side, Real) -> Bc,
 ) -> Result<(), MeshError> {
+    fill_ghosts_at(field, boundaries, t, |kind, side, _, t| rule(kind, side, t))
+}
+
+/// As [`fill_ghosts`], with a `rule` that also receives the position of each ghost
+/// line: the field's sample indices `[s_a, s_b]` of the line along the side's two
+/// tangential axes (in the order of [`Axis::others`]), which lie in the field's extended
+/// range (negative or beyond the last sample on the edge and corner ghost lines). A
+/// condition that differs from face to face of one patch is written so: the static
+/// pressure of a pressure outlet where fluid flows back in, `p₀ − ½ρu_n²`, or its
+/// tangential velocity, zero on inflow faces only.
+///
+/// Errors when the boundaries were built for a grid of other cell counts.
+pub fn fill_ghosts_at<L: Location>(
+    field: &mut Field<L>,
+    boundaries: &Boundaries,
+    t: Real,
+    rule: impl Fn(&PatchKind, Side, [isize; 2], Real) -> Bc,
+) -> Result<(), MeshError> {
     if !boundaries.fits(field.grid()) {
         return Err(MeshError::Mismatch(format!(
             "boundaries do not fit the {:?} grid of the {} field",
@@ -155,7 +184,7 @@ fn fill_axis<L: Location>(
     field: &mut Field<L>,
     boundaries: &Boundaries,
     t: Real,
-    rule: &impl Fn(&PatchKind, Side, Real) -> Bc,
+    rule: &impl Fn(&PatchKind, Side, [isize; 2], Real) -> Bc,
     axis: Axis,
     done: [bool; 3],
 ) {
@@ -191,7 +220,7 @@ fn fill_axis<L: Location>(
             let tu = [tangential(ub, u), tangential(vb, v)];
             for max in [false, true] {
                 let side = Side::new(axis, max);
-                let bc = rule(boundaries.kind_at(side, tu), side, t);
+                let bc = rule(boundaries.kind_at(side, tu), side, [u, v], t);
                 // Sample m of the line from the boundary inwards: low side 0, 1, …;
                 // high side n−1, n−2, …
                 let (first, dir) = if max {

@@ -47,12 +47,12 @@ mod patch;
 
 pub use error::MeshError;
 pub use field::{
-    Cell, CellField, CellVectorField, FaceField, FaceLocation, FaceVelocity, Field, GHOST,
-    Location, StaggeredVector, XFace, YFace, ZFace,
+    AxisVisitor, Cell, CellField, CellVectorField, FaceField, FaceLocation, FaceVelocity, Field,
+    GHOST, Location, StaggeredVector, XFace, YFace, ZFace,
 };
 pub use ghost::{
-    Bc, fill_ghosts, fill_velocity_ghosts, liquid_fraction_bc, normal_velocity_bc, pressure_bc,
-    tangential_velocity_bc, velocity_bc,
+    Bc, fill_ghosts, fill_ghosts_at, fill_velocity_ghosts, liquid_fraction_bc, normal_velocity_bc,
+    pressure_bc, tangential_velocity_bc, velocity_bc, zero_gradient_bc,
 };
 pub use grid::{Axis, Grid, Side};
 pub use interp::{

@@ -134,10 +134,15 @@ pub enum PatchKind {
         /// Liquid fraction γ of the inflowing fluid (0 = gas, 1 = liquid).
         liquid_fraction: Real,
     },
-    /// Fixed (gauge) pressure; the velocity has zero normal gradient, and backflow
-    /// is allowed.
+    /// Fixed (gauge) pressure outside; the normal velocity follows from it and backflow
+    /// is allowed. Where the fluid leaves, the face holds the static pressure `p₀` and
+    /// the tangential velocity has zero normal gradient; where fluid flows back in, it
+    /// enters from rest at `p₀`, so the face holds the total-pressure value
+    /// `p₀ − ½ρu_n²` (ρ of the backflow fluid) and the inflow has no tangential
+    /// velocity (OpenFOAM's `totalPressure` and `pressureInletOutletVelocity`; the flow
+    /// solver applies the face-wise part, the mesh rules give the kind-wise one).
     PressureOutlet {
-        /// Pressure at the patch (Pa).
+        /// Pressure `p₀` of the fluid outside the patch, at rest (Pa).
         pressure: Real,
         /// Liquid fraction γ of fluid that flows back in (0 = gas).
         backflow_liquid_fraction: Real,

@@ -78,6 +78,7 @@ mod formulation;
 pub mod interface;
 mod mixture;
 pub mod momentum;
+mod outlet;
 pub mod pressure;
 pub mod projection;
 pub mod surface_tension;

@@ -25,15 +25,23 @@
 
 use crate::Formulation;
 use sluice_mesh::{
-    Axis, Boundaries, FaceLocation, FaceVelocity, Field, PatchKind, Side, StaggeredVector,
+    AxisVisitor, Boundaries, FaceLocation, FaceVelocity, Field, MeshError, PatchKind, Side,
+    StaggeredVector,
 };
 
 /// Marks the unknown faces of each component: 1 on interior faces, on face 0 of a
 /// periodic axis and on pressure-outlet faces; 0 on walls, inlets and flat components.
 pub fn unknown_faces(boundaries: &Boundaries, mask: &mut StaggeredVector) {
-    unknown_axis(boundaries, &mut mask.x);
-    unknown_axis(boundaries, &mut mask.y);
-    unknown_axis(boundaries, &mut mask.z);
+    struct Unknown<'a> {
+        boundaries: &'a Boundaries,
+        mask: &'a mut StaggeredVector,
+    }
+    impl AxisVisitor for Unknown<'_> {
+        fn visit<L: FaceLocation>(&mut self) {
+            unknown_axis(self.boundaries, L::of_mut(self.mask));
+        }
+    }
+    StaggeredVector::visit_axes(&mut Unknown { boundaries, mask });
 }
 
 fn unknown_axis<L: FaceLocation>(boundaries: &Boundaries, mask: &mut Field<L>) {
@@ -92,34 +100,60 @@ pub struct PredictorTerms<'a> {
     pub mass: Option<(&'a StaggeredVector, &'a StaggeredVector)>,
 }
 
-/// Step 1: `u*` on the unknown faces from `u` (other faces are copied).
-pub fn predict(u: &FaceVelocity, terms: &PredictorTerms<'_>, dt: f64, star: &mut FaceVelocity) {
-    predict_axis(&u.x, terms, dt, &mut star.x, |v| &v.x);
-    predict_axis(&u.y, terms, dt, &mut star.y, |v| &v.y);
-    predict_axis(&u.z, terms, dt, &mut star.z, |v| &v.z);
+/// Step 1: `u*` on the unknown faces from `u` (other faces are copied). Errors when
+/// `star` lies on another grid than `u`.
+pub fn predict(
+    u: &FaceVelocity,
+    terms: &PredictorTerms<'_>,
+    dt: f64,
+    star: &mut FaceVelocity,
+) -> Result<(), MeshError> {
+    struct Predict<'a, 'b> {
+        u: &'a FaceVelocity,
+        terms: &'a PredictorTerms<'b>,
+        dt: f64,
+        star: &'a mut FaceVelocity,
+        result: Result<(), MeshError>,
+    }
+    impl AxisVisitor for Predict<'_, '_> {
+        fn visit<L: FaceLocation>(&mut self) {
+            if self.result.is_ok() {
+                self.result = predict_axis::<L>(self.u, self.terms, self.dt, self.star);
+            }
+        }
+    }
+    let mut visitor = Predict {
+        u,
+        terms,
+        dt,
+        star,
+        result: Ok(()),
+    };
+    StaggeredVector::visit_axes(&mut visitor);
+    visitor.result
 }
 
 fn predict_axis<L: FaceLocation>(
-    u: &Field<L>,
+    u: &FaceVelocity,
     t: &PredictorTerms<'_>,
     dt: f64,
-    star: &mut Field<L>,
-    pick: impl Fn(&StaggeredVector) -> &Field<L> + Sync,
-) {
+    star: &mut FaceVelocity,
+) -> Result<(), MeshError> {
+    let (u, star) = (L::of(u), L::of_mut(star));
     let a = L::AXIS.index();
     let (adv, visc, rho, mask) = (
-        pick(t.advection),
-        pick(t.viscous),
-        pick(t.density),
-        pick(t.mask),
+        L::of(t.advection),
+        L::of(t.viscous),
+        L::of(t.density),
+        L::of(t.mask),
     );
-    let src = t.source.map(&pick);
-    let imp = t.implicit.map(&pick);
-    let eps = t.eps.map(|(o, n)| (pick(o), pick(n)));
-    let mass = t.mass.map(|(o, n)| (pick(o), pick(n)));
+    let src = t.source.map(L::of);
+    let imp = t.implicit.map(L::of);
+    let eps = t.eps.map(|(o, n)| (L::of(o), L::of(n)));
+    let mass = t.mass.map(|(o, n)| (L::of(o), L::of(n)));
     let g = t.gravity[a];
     let formulation = t.formulation;
-    star.copy_from(u).expect("same grid");
+    star.copy_from(u)?;
     star.par_rows_mut(|j, k, row| {
         let n = row.len();
         let at = |f| row_of(f, j, k, n);
@@ -149,6 +183,7 @@ fn predict_axis<L: FaceLocation>(
             };
         }
     });
+    Ok(())
 }
 
 /// `out = a b` sample by sample, by rows.
@@ -177,30 +212,34 @@ pub fn pressure_coefficient(
     dt: f64,
     beta: &mut StaggeredVector,
 ) {
-    coefficient_axis(
-        &density.x,
-        implicit.map(|f| &f.x),
-        eps_new.map(|f| &f.x),
+    struct Coefficient<'a> {
+        density: &'a StaggeredVector,
+        implicit: Option<&'a StaggeredVector>,
+        eps_new: Option<&'a StaggeredVector>,
+        formulation: Formulation,
+        dt: f64,
+        beta: &'a mut StaggeredVector,
+    }
+    impl AxisVisitor for Coefficient<'_> {
+        fn visit<L: FaceLocation>(&mut self) {
+            coefficient_axis(
+                L::of(self.density),
+                self.implicit.map(L::of),
+                self.eps_new.map(L::of),
+                self.formulation,
+                self.dt,
+                L::of_mut(self.beta),
+            );
+        }
+    }
+    StaggeredVector::visit_axes(&mut Coefficient {
+        density,
+        implicit,
+        eps_new,
         formulation,
         dt,
-        &mut beta.x,
-    );
-    coefficient_axis(
-        &density.y,
-        implicit.map(|f| &f.y),
-        eps_new.map(|f| &f.y),
-        formulation,
-        dt,
-        &mut beta.y,
-    );
-    coefficient_axis(
-        &density.z,
-        implicit.map(|f| &f.z),
-        eps_new.map(|f| &f.z),
-        formulation,
-        dt,
-        &mut beta.z,
-    );
+        beta,
+    });
 }
 
 fn coefficient_axis<L: FaceLocation>(
@@ -236,37 +275,37 @@ pub fn correct(
     dt: f64,
     u: &mut FaceVelocity,
 ) {
-    for axis in Axis::ALL {
-        match axis {
-            Axis::X => correct_axis(
-                &star.x,
-                &grad.x,
-                &beta.x,
-                eps_new.map(|e| &e.x),
-                &mask.x,
-                dt,
-                &mut u.x,
-            ),
-            Axis::Y => correct_axis(
-                &star.y,
-                &grad.y,
-                &beta.y,
-                eps_new.map(|e| &e.y),
-                &mask.y,
-                dt,
-                &mut u.y,
-            ),
-            Axis::Z => correct_axis(
-                &star.z,
-                &grad.z,
-                &beta.z,
-                eps_new.map(|e| &e.z),
-                &mask.z,
-                dt,
-                &mut u.z,
-            ),
+    struct Correct<'a> {
+        star: &'a FaceVelocity,
+        grad: &'a StaggeredVector,
+        beta: &'a StaggeredVector,
+        eps_new: Option<&'a StaggeredVector>,
+        mask: &'a StaggeredVector,
+        dt: f64,
+        u: &'a mut FaceVelocity,
+    }
+    impl AxisVisitor for Correct<'_> {
+        fn visit<L: FaceLocation>(&mut self) {
+            correct_axis(
+                L::of(self.star),
+                L::of(self.grad),
+                L::of(self.beta),
+                self.eps_new.map(L::of),
+                L::of(self.mask),
+                self.dt,
+                L::of_mut(self.u),
+            );
         }
     }
+    StaggeredVector::visit_axes(&mut Correct {
+        star,
+        grad,
+        beta,
+        eps_new,
+        mask,
+        dt,
+        u,
+    });
 }
 
 fn correct_axis<L: FaceLocation>(
@@ -296,7 +335,15 @@ fn correct_axis<L: FaceLocation>(
 
 /// `φ = ε_f u` on every face (the volume flux per unit area, m s⁻¹).
 pub fn face_flux(u: &FaceVelocity, eps: &StaggeredVector, out: &mut FaceVelocity) {
-    product_axis(&eps.x, &u.x, &mut out.x);
-    product_axis(&eps.y, &u.y, &mut out.y);
-    product_axis(&eps.z, &u.z, &mut out.z);
+    struct Product<'a> {
+        u: &'a FaceVelocity,
+        eps: &'a StaggeredVector,
+        out: &'a mut FaceVelocity,
+    }
+    impl AxisVisitor for Product<'_> {
+        fn visit<L: FaceLocation>(&mut self) {
+            product_axis(L::of(self.eps), L::of(self.u), L::of_mut(self.out));
+        }
+    }
+    StaggeredVector::visit_axes(&mut Product { u, eps, out });
 }

@@ -23,10 +23,10 @@
 
 use sluice_mesh::{
     Axis, Boundaries, CellField, FaceLocation, Field, Grid, Side, StaggeredVector, fill_ghosts,
-    liquid_fraction_bc,
+    liquid_fraction_bc, zero_gradient_bc,
 };
 
-use super::limiter::{Limiter, neumann};
+use super::limiter::Limiter;
 use super::{
     InterfaceScheme, TransportInfo, TransportInput, boundary_inflow, boundary_liquid_fraction,
     check_finite, check_inputs,
@@ -134,7 +134,7 @@ impl AlgebraicScheme {
             });
             // Zero-gradient ghosts (periodic sides copy): only the periodic face 0 reads
             // them for a flux.
-            fill_ghosts(&mut self.grad[a], boundaries, t, neumann)?;
+            fill_ghosts(&mut self.grad[a], boundaries, t, zero_gradient_bc)?;
         }
         let (mut sum, mut count) = (0.0, 0.0);
         for axis in Axis::ALL {

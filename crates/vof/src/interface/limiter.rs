@@ -14,17 +14,12 @@
 //! by the boundary fluxes.
 
 use sluice_mesh::{
-    Axis, Bc, CellField, FaceLocation, Field, Grid, PatchKind, Side, StaggeredVector, divergence,
-    fill_ghosts,
+    Axis, CellField, FaceLocation, Field, Grid, StaggeredVector, divergence, fill_ghosts,
+    zero_gradient_bc,
 };
 
 use super::TransportInput;
 use crate::FlowError;
-
-/// Zero-gradient ghost rule (periodic sides copy).
-pub(crate) fn neumann(_: &PatchKind, _: Side, _: f64) -> Bc {
-    Bc::Neumann(0.0)
-}
 
 /// Work fields of the limiter, allocated once per grid.
 #[derive(Debug)]
@@ -179,8 +174,8 @@ impl Limiter {
                     ratio(j, k, o, false);
                 });
             }
-            fill_ghosts(&mut self.rplus, b, t, neumann)?;
-            fill_ghosts(&mut self.rminus, b, t, neumann)?;
+            fill_ghosts(&mut self.rplus, b, t, zero_gradient_bc)?;
+            fill_ghosts(&mut self.rminus, b, t, zero_gradient_bc)?;
             let (rp, rm) = (&self.rplus, &self.rminus);
             limit_axis(&mut anti.x, &mut self.accepted.x, rp, rm);
             limit_axis(&mut anti.y, &mut self.accepted.y, rp, rm);
@@ -217,7 +212,7 @@ impl Limiter {
                 *v = m[i] / e.map_or(1.0, |e| e[i]);
             }
         });
-        fill_ghosts(&mut self.low, b, t, neumann)?;
+        fill_ghosts(&mut self.low, b, t, zero_gradient_bc)?;
         Ok(())
     }
 }

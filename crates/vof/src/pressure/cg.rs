@@ -19,7 +19,7 @@ use faer::matrix_free::conjugate_gradient::{
 };
 use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
 use faer::{Mat, MatMut, MatRef, Par};
-use sluice_mesh::{Boundaries, CellField, StaggeredVector};
+use sluice_mesh::{Boundaries, CellField, Side, StaggeredVector};
 
 use super::operator::{column, column_mut};
 use super::{
@@ -293,6 +293,10 @@ impl PressureSolver for PcgSolver {
         self.op.refresh(beta, boundaries, t)?;
         self.precond.refresh(&self.op);
         Ok(())
+    }
+
+    fn set_boundary_pressure(&mut self, pressure: &dyn Fn(Side, [usize; 2]) -> f64) {
+        self.op.set_boundary_pressure(pressure);
     }
 
     fn solve(&mut self, rhs: &CellField, p: &mut CellField) -> Result<SolveInfo, SolveError> {

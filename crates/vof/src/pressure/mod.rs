@@ -32,7 +32,7 @@ pub use jacobi::Jacobi;
 pub use multigrid::{MAX_DENSE_COARSE, Multigrid};
 pub use operator::PoissonOperator;
 
-use sluice_mesh::{Boundaries, CellField, StaggeredVector};
+use sluice_mesh::{Boundaries, CellField, Side, StaggeredVector};
 
 use crate::SolveError;
 
@@ -114,6 +114,12 @@ pub trait PressureSolver: Send + std::fmt::Debug {
         boundaries: &Boundaries,
         t: f64,
     ) -> Result<(), SolveError>;
+
+    /// Sets the pressure of each Dirichlet boundary face (Pa) from `pressure(side,
+    /// [t_a, t_b])`, the coefficients unchanged
+    /// ([`PoissonOperator::set_boundary_pressure`]); [`PressureSolver::refresh`] resets
+    /// them to the patches' pressures.
+    fn set_boundary_pressure(&mut self, pressure: &dyn Fn(Side, [usize; 2]) -> f64);
 
     /// Solves `∇·(β∇p) = rhs` for the interior of `p`, starting from the interior of `p`
     /// (warm start); ghosts of `p` are not touched.

@@ -5,8 +5,9 @@
 //! makes `A` symmetric. The boundary kind of each boundary face is read through the
 //! mesh's [`pressure_bc`] rule, the same rule the ghost fill of `p` uses: a Dirichlet
 //! pressure (pressure outlet) adds `2β/h²` to the diagonal and `2βp_b/h²` to
-//! [`PoissonOperator::dirichlet_rhs`]; a Neumann face (walls, inlets) adds nothing;
-//! periodic axes couple the two ends. See [`super::stencil`] for the weights.
+//! [`PoissonOperator::dirichlet_rhs`], `p_b` the patch's pressure or, face by face, a
+//! value set by [`PoissonOperator::set_boundary_pressure`]; a Neumann face (walls,
+//! inlets) adds nothing; periodic axes couple the two ends. See [`super::stencil`] for the weights.
 
 use faer::dyn_stack::{MemStack, StackReq};
 use faer::matrix_free::LinOp;
@@ -25,6 +26,27 @@ pub struct PoissonOperator {
     pub(crate) conductance: Conductance,
     pub(crate) stencil: Stencil,
     dirichlet_rhs: Vec<f64>,
+    /// The Dirichlet boundary faces in the order [`PoissonOperator::refresh`] meets them.
+    dirichlet_faces: Vec<DirichletFace>,
+}
+
+/// A boundary face with a Dirichlet pressure: its cell, `β_f`, `1/h²`, side and
+/// tangential cell indices.
+#[derive(Clone, Copy, Debug)]
+struct DirichletFace {
+    cell: usize,
+    beta: f64,
+    inv_h2: f64,
+    side: Side,
+    t: [usize; 2],
+}
+
+impl DirichletFace {
+    /// The face's right-hand side term `2β p_b/h²`.
+    #[inline]
+    fn rhs(&self, pb: f64) -> f64 {
+        2.0 * self.beta * pb * self.inv_h2
+    }
 }
 
 impl PoissonOperator {
@@ -53,6 +75,7 @@ impl PoissonOperator {
             conductance,
             stencil: Stencil::new(n, active, periodic),
             dirichlet_rhs: vec![0.0; grid.cell_count()],
+            dirichlet_faces: Vec::new(),
         };
         op.refresh(&beta, boundaries, 0.0)?;
         Ok(op)
@@ -73,12 +96,31 @@ impl PoissonOperator {
                 self.grid.cells()
             )));
         }
-        self.dirichlet_rhs.fill(0.0);
+        self.dirichlet_faces.clear();
         self.copy_axis(&beta.x, boundaries, t);
         self.copy_axis(&beta.y, boundaries, t);
         self.copy_axis(&beta.z, boundaries, t);
         self.stencil.refresh(&self.conductance);
+        self.set_boundary_pressure(|side, tangential| {
+            match pressure_bc(boundaries.kind_at(side, tangential), side, t) {
+                Bc::Dirichlet(pb) => pb,
+                _ => 0.0,
+            }
+        });
         Ok(())
+    }
+
+    /// Sets the pressure `p_b` (Pa) of every Dirichlet boundary face, `pressure(side,
+    /// [t_a, t_b])` at the face's tangential cell indices, keeping the coefficients:
+    /// [`PoissonOperator::dirichlet_rhs`] becomes `Σ 2β_f p_b/h²` over each cell's
+    /// Dirichlet faces. [`PoissonOperator::refresh`] sets the patches' own pressures; a
+    /// pressure outlet under backflow takes its total-pressure value `p₀ − ½ρu_n²` so,
+    /// face by face. Allocates nothing.
+    pub fn set_boundary_pressure(&mut self, pressure: impl Fn(Side, [usize; 2]) -> f64) {
+        self.dirichlet_rhs.fill(0.0);
+        for face in &self.dirichlet_faces {
+            self.dirichlet_rhs[face.cell] += face.rhs(pressure(face.side, face.t));
+        }
     }
 
     fn copy_axis<L: FaceLocation>(&mut self, beta: &Field<L>, boundaries: &Boundaries, t: f64) {
@@ -117,14 +159,19 @@ impl PoissonOperator {
             let side = Side::new(axis, s == n[a]);
             let kind = boundaries.kind_at(side, [ijk[ub.index()], ijk[vb.index()]]);
             match pressure_bc(kind, side, t) {
-                Bc::Dirichlet(pb) => {
+                Bc::Dirichlet(_) => {
                     out[f] = value;
                     let mut cell = ijk;
                     if s == n[a] {
                         cell[a] -= 1;
                     }
-                    let c = self.grid.linear(cell);
-                    self.dirichlet_rhs[c] += 2.0 * value * pb * inv_h2;
+                    self.dirichlet_faces.push(DirichletFace {
+                        cell: self.grid.linear(cell),
+                        beta: value,
+                        inv_h2,
+                        side,
+                        t: [ijk[ub.index()], ijk[vb.index()]],
+                    });
                 }
                 _ => out[f] = 0.0,
             }

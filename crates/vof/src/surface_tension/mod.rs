@@ -29,8 +29,8 @@ mod fit;
 pub mod height;
 
 use sluice_mesh::{
-    Axis, Bc, Boundaries, CellField, FaceLocation, Field, Grid, PatchKind, Side, StaggeredVector,
-    fill_ghosts, liquid_fraction_bc,
+    Axis, Boundaries, CellField, FaceLocation, Field, Grid, PatchKind, StaggeredVector,
+    fill_ghosts, liquid_fraction_bc, zero_gradient_bc,
 };
 
 pub use contact::{ContactAngles, NEUTRAL_ANGLE};
@@ -214,10 +214,6 @@ enum Work {
     },
 }
 
-fn zero_gradient(_: &PatchKind, _: Side, _: f64) -> Bc {
-    Bc::Neumann(0.0)
-}
-
 impl SurfaceForce {
     /// Work fields for `grid`; errors as [`SurfaceTension::validate`].
     pub fn new(grid: &Grid, params: SurfaceTension) -> Result<SurfaceForce, FlowError> {
@@ -303,7 +299,7 @@ impl SurfaceForce {
                 g
             }
         };
-        fill_ghosts(&mut self.kappa, boundaries, time, zero_gradient)?;
+        fill_ghosts(&mut self.kappa, boundaries, time, zero_gradient_bc)?;
         let sigma = self.params.coefficient;
         // Interface cells by the tolerance (height functions); `None`: every cell.
         let only =

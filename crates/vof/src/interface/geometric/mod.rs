@@ -40,10 +40,9 @@ pub use normal::NormalMethod;
 
 use sluice_mesh::{
     Axis, CellField, FaceLocation, Field, Grid, StaggeredVector, divergence, fill_ghosts,
-    liquid_fraction_bc,
+    liquid_fraction_bc, zero_gradient_bc,
 };
 
-use super::limiter::neumann;
 use super::{
     InterfaceScheme, TransportInfo, TransportInput, boundary_inflow, check_finite, check_inputs,
 };
@@ -230,7 +229,12 @@ impl InterfaceScheme for GeometricScheme {
                 });
             }
             fill_ghosts(gamma, input.boundaries, input.time, liquid_fraction_bc)?;
-            fill_ghosts(&mut self.eps_a, input.boundaries, input.time, neumann)?;
+            fill_ghosts(
+                &mut self.eps_a,
+                input.boundaries,
+                input.time,
+                zero_gradient_bc,
+            )?;
             match axis {
                 Axis::X => self.sweep(gamma, &phi.x, input, dt, &mut liquid_flux.x),
                 Axis::Y => self.sweep(gamma, &phi.y, input, dt, &mut liquid_flux.y),
