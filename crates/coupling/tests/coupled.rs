@@ -379,6 +379,7 @@ fn air_through_a_lattice_of_beads_follows_ergun_exactly() {
                 pressure_gradient: true,
                 added_mass: None,
                 capillary: None,
+                lift: false,
             },
             ..params(Box::new(GidaspowErgunWenYu), Direction::TwoWay)
         },

@@ -120,6 +120,7 @@ fn params(
             pressure_gradient: false,
             added_mass: None,
             capillary: None,
+            lift: false,
         },
         direction,
         wet_collisions: None,
@@ -262,6 +263,7 @@ fn explicit_drag_conserves_momentum_two_way_and_owes_nothing() {
             pressure_gradient: true,
             added_mass: None,
             capillary: None,
+            lift: false,
         },
         ..params(
             Box::new(DuPlessisMasliyah),

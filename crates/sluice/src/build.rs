@@ -373,6 +373,7 @@ pub fn coupler(
             pressure_gradient: on("pressure gradient") || on("buoyancy"),
             added_mass: on("added mass").then_some(0.5),
             capillary: c.capillary,
+            lift: on("lift"),
         },
         direction: match c.direction {
             sluice_io::scene::Direction::TwoWay => Direction::TwoWay,
@@ -392,6 +393,7 @@ pub fn coupler(
         liquid_fraction: model.two_phase().map(|m| m.liquid_fraction()),
     };
     let coupler = UnresolvedCoupler::new(params, view)
+        .and_then(|c| c.with_floor_tolerance(scene.coupling.max_floor_moved_fraction))
         .map_err(|e| RunError::scene_key(origin, "coupling", e.to_string()))?;
     Ok(Box::new(coupler))
 }

@@ -66,7 +66,7 @@ fn switched(name: &'static str, key: &str, switch: Switch, ratio: f64) -> ForceC
 
 /// The forces of a coupled scene in the order the plan prints them: drag (always),
 /// the pressure gradient (model A) or buoyancy (model B), the added mass, the capillary
-/// force, and the wet collisions (the contacts' restitution from their Stokes number).
+/// force, the shear lift, and the wet collisions (the contacts' restitution from their Stokes number).
 pub fn coupling_forces(scene: &Scene) -> Vec<ForceChoice> {
     let c = &scene.coupling;
     let ratio = density_ratio(scene);
@@ -99,6 +99,15 @@ pub fn coupling_forces(scene: &Scene) -> Vec<ForceChoice> {
         },
     });
     out.push(ForceChoice {
+        name: "lift",
+        on: c.lift,
+        reason: if c.lift {
+            "Saffman 1965 with Mei 1992's correction, from the slip and the vorticity (coupling.lift: true)".into()
+        } else {
+            "no shear lift (coupling.lift: false)".into()
+        },
+    });
+    out.push(ForceChoice {
         name: "wet collisions",
         on: c.wet_collisions,
         reason: if c.wet_collisions {
@@ -113,6 +122,23 @@ pub fn coupling_forces(scene: &Scene) -> Vec<ForceChoice> {
 #[cfg(test)]
 mod tests {
     use super::coupling_forces;
+
+    fn on(scene_coupling: &str, force: &str) -> Option<bool> {
+        let text = format!(
+            "(domain: (size: (1.0, 1.0, 1.0), cells: (4, 4, 4)), end_time: 1.0{scene_coupling})"
+        );
+        let scene = sluice_io::scene::parse_scene(&text, "inline").unwrap();
+        coupling_forces(&scene)
+            .into_iter()
+            .find(|f| f.name == force)
+            .map(|f| f.on)
+    }
+
+    #[test]
+    fn the_plan_lists_the_lift_off_unless_the_scene_asks() {
+        assert_eq!(on("", "lift"), Some(false));
+        assert_eq!(on(", coupling: (lift: true)", "lift"), Some(true));
+    }
 
     fn wet(scene_coupling: &str) -> Option<bool> {
         let text = format!(

@@ -110,6 +110,7 @@ pub(super) fn ergun(mode: Mode) -> Result<Outcome, String> {
                         pressure_gradient: true,
                         added_mass: None,
                         capillary: None,
+                        lift: false,
                     },
                     ..params(match label {
                         "GidaspowErgunWenYu" => Box::new(GidaspowErgunWenYu),

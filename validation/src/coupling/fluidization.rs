@@ -167,6 +167,7 @@ pub(crate) fn gas_params(
             pressure_gradient: true,
             added_mass: None,
             capillary: None,
+            lift: false,
         },
         direction: Direction::TwoWay,
         wet_collisions: None,

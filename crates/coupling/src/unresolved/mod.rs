@@ -17,7 +17,10 @@
 //!   `−C_a ρ V_p dv_p/dt` part as an added mass of the DEM (implicit, so light particles
 //!   in a liquid stay stable), the fluid acceleration `∂u_f/∂t` from the last two fluid
 //!   steps as an external force (the convective part of `Du_f/Dt` is left out);
-//! * capillary (16): `C m_p ∇γ` with the scene's coefficient C.
+//! * capillary (16): `C m_p ∇γ` with the scene's coefficient C;
+//! * shear lift (optional, [`crate::lift`]): Saffman (1965) with Mei's (1992) correction,
+//!   from the slip at the start of the step and the vorticity of the cell-centred
+//!   velocity gathered at the particle, held over the sub-steps like the capillary force.
 //!
 //! # Reaction on the fluid
 //!
@@ -25,7 +28,7 @@
 //! diagonal and `spread(c_p v_p)/V` as a source, so small particles do not make the
 //! fluid step unstable. The particles then receive, over the DEM sub-steps, a drag
 //! impulse `J_p` summed by the DEM at every half kick, and the other reacting forces
-//! (added mass, capillary, model B's buoyancy; model A's `−V_p∇p` is the particles' share
+//! (added mass, capillary, lift, model B's buoyancy; model A's `−V_p∇p` is the particles' share
 //! of `−∇p` and has no reaction). What the fluid should have received is
 //! `−spread(J_p + Δt F_p − m_a Δv_p)`; the difference from what its step gave is carried
 //! as an explicit source into the next step. So the fluid's momentum, the particles' and
@@ -122,6 +125,8 @@ pub struct UnresolvedCoupler {
     /// The largest share of the particles' volume the floor ε_min may move to
     /// neighbouring cells before a step fails ([`UnresolvedCoupler::with_floor_tolerance`]).
     floor_tolerance: Option<f64>,
+    /// The vorticity at the cell centres, made on the first step with the lift on.
+    vorticity: Option<[CellField; 3]>,
 }
 
 impl UnresolvedCoupler {
@@ -197,6 +202,7 @@ impl UnresolvedCoupler {
             explicit_drag: Vec::new(),
             info: CouplingInfo::default(),
             floor_tolerance: None,
+            vorticity: None,
             faces,
         })
     }

@@ -39,6 +39,10 @@ pub struct Forces {
     /// The capillary coefficient C of equation (16) (m² s⁻²... per unit of `∇γ`,
     /// `F = C m_p ∇γ`), `None` off.
     pub capillary: Option<f64>,
+    /// The Saffman–Mei shear lift ([`crate::lift`]), from the slip and the fluid's
+    /// vorticity at the particle; off by default (it matters for a particle slipping
+    /// through a strong shear, as near walls and jets).
+    pub lift: bool,
 }
 
 impl Default for Forces {
@@ -47,6 +51,7 @@ impl Default for Forces {
             pressure_gradient: true,
             added_mass: Some(0.5),
             capillary: None,
+            lift: false,
         }
     }
 }

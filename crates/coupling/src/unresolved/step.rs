@@ -2,13 +2,14 @@
 //! particles, and the reaction owed after the DEM sub-steps.
 
 use sluice_dem::{Vec3, WetCollisions, World};
-use sluice_mesh::{CellField, StaggeredVector, face_gradient};
+use sluice_mesh::{Axis, CellField, StaggeredVector, face_gradient};
 use sluice_vof::{DtLimit, Forcing, Formulation, VoidFraction};
 
 use super::faces_ops::{add_scaled, combine, copy_faces};
 use super::{Direction, DragTreatment, UnresolvedCoupler};
 use crate::coupler::{Coupler, FluidView};
 use crate::faces::face_total;
+use crate::lift::{saffman_mei_lift, vorticity};
 use crate::{CouplerState, CouplingError};
 
 impl Coupler for UnresolvedCoupler {
@@ -164,6 +165,24 @@ impl Coupler for UnresolvedCoupler {
                 *gg = Vec3::new(self.gather[0][k], self.gather[1][k], self.gather[2][k]);
             }
         }
+        // ω at the particles (the Saffman–Mei lift).
+        let mut omega = vec![Vec3::zeros(); n];
+        if self.params.forces.lift {
+            self.faces.to_cells(flow.velocity(), &mut self.cells);
+            let periodic =
+                [Axis::X, Axis::Y, Axis::Z].map(|a| flow.boundaries().is_periodic_axis(a));
+            let grid = self.faces.grid().clone();
+            let vort = self
+                .vorticity
+                .get_or_insert_with(|| std::array::from_fn(|_| CellField::zeros(&grid)));
+            vorticity(&self.cells, periodic, vort);
+            for (field, out) in vort.iter().zip(self.gather.iter_mut()) {
+                Self::gather_cells(&mut self.map, field, out)?;
+            }
+            for (k, w) in omega.iter_mut().enumerate() {
+                *w = Vec3::new(self.gather[0][k], self.gather[1][k], self.gather[2][k]);
+            }
+        }
         self.gather_faces(flow.velocity())?;
         self.drag_coefficients(world, formulation);
         self.v_start.resize(n, Vec3::zeros());
@@ -181,6 +200,7 @@ impl Coupler for UnresolvedCoupler {
             self.v_start[k] = particles.velocities()[idx];
         }
         let masses: Vec<f64> = index.iter().map(|&i| particles.masses()[i]).collect();
+        let world_radii: Vec<f64> = index.iter().map(|&i| particles.radii()[i]).collect();
         {
             let terms = world.fluid_terms_mut();
             let explicit = self.params.drag_treatment == DragTreatment::Explicit;
@@ -207,6 +227,11 @@ impl Coupler for UnresolvedCoupler {
             let mut reacting = rho * vp * accel[k];
             if let Some(c) = self.params.forces.capillary {
                 reacting += c * masses[k] * grad_gamma[k];
+            }
+            if self.params.forces.lift {
+                let u = Vec3::new(self.gather[0][k], self.gather[1][k], self.gather[2][k]);
+                let d = 2.0 * world_radii[k];
+                reacting += saffman_mei_lift(u - self.v_start[k], omega[k], d, rho, self.mu_at[k]);
             }
             if let Some(drag) = self.explicit_drag.get(k)
                 && self.params.drag_treatment == DragTreatment::Explicit

@@ -144,7 +144,26 @@ pub struct Coupling {
     pub wet_collisions: bool,
     /// How the drag is advanced in time. Default `SemiImplicit`.
     pub drag_treatment: DragTreatment,
+    /// The Saffman–Mei shear lift, F = 1.615 d² √(ρμ/|ω|) f(Re_p, β) (u − v) × ω
+    /// (Saffman 1965, J. Fluid Mech. 22:385; Mei 1992, Int. J. Multiphase Flow 18:145).
+    /// Default `false`: in the paper's cases the particles slip through shear weaker
+    /// than their drag by far; it matters for small particles in strong shear.
+    pub lift: bool,
+    /// The largest share of the particles' volume the floor `min_void_fraction` may move
+    /// to neighbouring cells before the run stops (0 to 1). Default
+    /// [`DEFAULT_MAX_FLOOR_MOVED_FRACTION`].
+    pub max_floor_moved_fraction: f64,
 }
+
+/// The default of `coupling.max_floor_moved_fraction`. The floor moves solid only out of
+/// cells a kernel over-fills, which a packing of spheres on cells a few diameters wide
+/// never does (random close packing leaves ε ≈ 0.36, above the default floor 0.3); solid
+/// moved is solid the fluid sees away from its particles. At 5 % of the particles' volume
+/// the misplaced solid is of the order of the scatter of packed-bed drag correlations
+/// (Ergun's constants 150 and 1.75 are fitted to data within about ±5 %, Macdonald et
+/// al. 1979, Ind. Eng. Chem. Fundam. 18:199), so a run past it says the cells are too
+/// small for the particles.
+pub const DEFAULT_MAX_FLOOR_MOVED_FRACTION: f64 = 0.05;
 
 impl Default for Coupling {
     fn default() -> Self {
@@ -159,6 +178,8 @@ impl Default for Coupling {
             min_void_fraction: DEFAULT_MIN_VOID_FRACTION,
             wet_collisions: false,
             drag_treatment: DragTreatment::SemiImplicit,
+            lift: false,
+            max_floor_moved_fraction: DEFAULT_MAX_FLOOR_MOVED_FRACTION,
         }
     }
 }
@@ -170,6 +191,13 @@ impl Coupling {
             c.error(
                 "min_void_fraction",
                 format!("{e} is not allowed; expected a void fraction in (0, 1)"),
+            );
+        }
+        let m = self.max_floor_moved_fraction;
+        if !(0.0..=1.0).contains(&m) {
+            c.error(
+                "max_floor_moved_fraction",
+                format!("{m} is not allowed; expected a share of the particles' volume in [0, 1]"),
             );
         }
         if let Some(cap) = self.capillary {
@@ -191,6 +219,19 @@ mod tests {
     use crate::scene::parse_scene;
 
     const BOX: &str = "domain: (size: (1.0, 1.0, 1.0), cells: (4, 4, 4)), end_time: 1.0";
+
+    #[test]
+    fn the_floor_tolerance_defaults_to_five_percent_and_refuses_a_share_outside_0_1() {
+        let plain = parse_scene(&format!("({BOX})"), "a").unwrap();
+        assert_eq!(plain.coupling.max_floor_moved_fraction, 0.05);
+        let e = parse_scene(
+            &format!("({BOX}, coupling: (max_floor_moved_fraction: 1.5))"),
+            "b",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("max_floor_moved_fraction"), "{e}");
+    }
 
     #[test]
     fn wet_collisions_is_off_by_default_and_read_as_a_bool() {

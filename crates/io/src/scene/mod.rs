@@ -25,8 +25,8 @@ use sluice_mesh::{Boundaries, Grid, Patch, Side};
 
 pub use boundary::{BoundaryKind, BoundarySpec, ContactAngles, PatchSpec, SideName, Speed};
 pub use coupling::{
-    Coupling, DEFAULT_MIN_VOID_FRACTION, Direction, DragLaw, DragTreatment, Formulation, Switch,
-    VoidFractionMethod,
+    Coupling, DEFAULT_MAX_FLOOR_MOVED_FRACTION, DEFAULT_MIN_VOID_FRACTION, Direction, DragLaw,
+    DragTreatment, Formulation, Switch, VoidFractionMethod,
 };
 pub use domain::Domain;
 pub use error::{Problem, SceneError};
