@@ -56,7 +56,7 @@ impl Default for Forces {
     }
 }
 
-/// The settings of an [`UnresolvedCoupler`].
+/// The settings of an [`UnresolvedCoupler`](super::UnresolvedCoupler).
 #[derive(Debug)]
 pub struct CouplingParams {
     /// The drag law.
@@ -82,7 +82,7 @@ pub struct CouplingParams {
 /// What the last coupled step did, for a run's diagnostics.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CouplingInfo {
-    /// The void fraction of [`Coupler::to_fluid`] (the volume its floor moved).
+    /// The void fraction of [`Coupler::to_fluid`](crate::Coupler::to_fluid) (the volume its floor moved).
     pub void_fraction: VoidFractionInfo,
     /// Largest drag coefficient `K/(ρ ε)` over the faces (s⁻¹): the inverse of the
     /// fluid's drag relaxation time.
