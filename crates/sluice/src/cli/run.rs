@@ -193,11 +193,18 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
     let dem_steps = sim.dem().map_or(0, |d| d.steps()) - dem_steps0;
     match end {
         RunEnd::Done if sim.timings().steps == 0 => {
+            // A run killed between its last step and its chart gets the chart now: it is
+            // drawn from the diagnostics already written, so it is the one the run would
+            // have drawn.
+            let png = super::summary_png::write_summary_png(sim.output_dir());
             if !args.quiet {
                 say!(
                     "done: nothing to run, the run is at its end time {} s (raise end_time or --until to go on)",
                     sim.time()
                 );
+                if let Err(e) = png {
+                    eprintln!("warning: summary.png not drawn: {e}");
+                }
             }
             Ok(ExitCode::SUCCESS)
         }
