@@ -63,11 +63,13 @@ impl FluidSolver {
         self.flow().time()
     }
 
-    /// The step limits of the current state, each with its name.
-    pub fn limits(&mut self) -> Vec<DtLimit> {
+    /// The step limits of the current state, each with its name, into `out` (cleared
+    /// first; a buffer the caller keeps, so a step allocates nothing for them).
+    pub fn limits(&mut self, out: &mut Vec<DtLimit>) {
+        out.clear();
         match self {
-            FluidSolver::Single { flow, .. } => flow.max_dt().all().to_vec(),
-            FluidSolver::TwoPhase(m) => m.max_dt().all().to_vec(),
+            FluidSolver::Single { flow, .. } => out.extend(flow.max_dt().all()),
+            FluidSolver::TwoPhase(m) => out.extend(m.max_dt().all()),
         }
     }
 

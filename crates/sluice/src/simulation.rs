@@ -111,6 +111,8 @@ pub struct Simulation {
     last_output: f64,
     /// The last fluid step taken (s); the scene's initial step before the first.
     last_dt: f64,
+    /// The fluid's and the coupling's step limits of the current step (a kept buffer).
+    limits: Vec<sluice_vof::DtLimit>,
     /// Simulated time between checkpoints (s), from `output.checkpoint_interval`.
     checkpoint_every: Option<f64>,
     /// Time of the last checkpoint written or restarted from (s).
@@ -359,6 +361,7 @@ impl Simulation {
             physical_speed,
             control: TimeStepControl::new(scene.numerics.max_dt, 1.2),
             last_dt: scene.numerics.initial_dt,
+            limits: Vec::new(),
             checkpoint_every: scene.output.checkpoint_interval,
             last_output: restored.unwrap_or(f64::NAN),
             last_checkpoint: restored,
@@ -512,7 +515,12 @@ impl Simulation {
             let target = (k as f64 * interval).min(end);
             if self.fluid.is_some() {
                 while self.time() < target * (1.0 - 1e-12) {
-                    let mut limits = self.fluid.as_mut().expect("fluid").model_mut().limits();
+                    let mut limits = std::mem::take(&mut self.limits);
+                    self.fluid
+                        .as_mut()
+                        .expect("fluid")
+                        .model_mut()
+                        .limits(&mut limits);
                     limits.push(self.coupler.max_dt());
                     let max_dt = self.control.max_dt;
                     let mut dt = self.control.next(&limits);
@@ -528,6 +536,7 @@ impl Simulation {
                         self.timings.free_step(dt);
                         self.watch.free_step(self.time(), dt, limit);
                     }
+                    self.limits = limits;
                     last = Some(self.advance(dt)?);
                     self.last_dt = dt;
                     self.timings.steps += 1;

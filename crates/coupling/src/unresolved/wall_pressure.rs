@@ -1,6 +1,8 @@
 //! The pressure-gradient force that the prescribed faces carry (model A).
 
-use sluice_mesh::{Bc, FaceLocation, Field, cell_to_face, face_gradient, fill_ghosts};
+use sluice_mesh::{
+    FaceLocation, Field, cell_to_face, face_gradient, fill_ghosts, zero_gradient_bc,
+};
 use sluice_vof::Formulation;
 
 use super::UnresolvedCoupler;
@@ -39,9 +41,7 @@ impl UnresolvedCoupler {
         // ε with zero-gradient ghosts, as the fluid forms its face mean.
         let eps = &mut self.cells[0];
         eps.copy_from(&self.eps[1])?;
-        fill_ghosts(eps, flow.boundaries(), flow.time(), |_, _, _| {
-            Bc::Neumann(0.0)
-        })?;
+        fill_ghosts(eps, flow.boundaries(), flow.time(), zero_gradient_bc)?;
         cell_to_face(eps, eps_face)?;
         let grad = &mut self.grad;
         face_gradient(flow.pressure(), grad)?;
