@@ -4,26 +4,18 @@
 //! by SIGTERM that continues bit for bit, and runs killed with SIGKILL at twenty moments
 //! that leave whole files and continue bit for bit.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use sluice::io::output::read_csv;
 
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sluice-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::sluice;
 
-fn sluice(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sluice"))
-        .args(args)
-        .current_dir(cwd)
-        .stdin(Stdio::null())
-        .output()
-        .unwrap()
+fn dir(name: &str) -> PathBuf {
+    common::fresh_dir("cli", name)
 }
 
 fn text(b: &[u8]) -> String {

@@ -6,25 +6,16 @@
 //! (`end_time: 1e300`) refused or warned of by `check` and `run` before anything the
 //! size of the grid is allocated, naming the keys, the estimate and the limit.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::Duration;
 
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sluice-limits-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use common::sluice;
 
-fn sluice(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sluice"))
-        .args(args)
-        .current_dir(cwd)
-        .stdin(Stdio::null())
-        .env_remove("RUST_LOG")
-        .output()
-        .unwrap()
+fn dir(name: &str) -> PathBuf {
+    common::fresh_dir("limits", name)
 }
 
 fn text(b: &[u8]) -> String {

@@ -3,16 +3,15 @@
 //! printed on standard error at `-v` (and with `RUST_LOG=warn`), and not without them
 //! or with `--quiet`.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 use sluice::io::output::read_csv;
 
 fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sluice-log-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::fresh_dir("log", name)
 }
 
 /// `sluice run scene.ron --overwrite --threads 1 ARGS` in `cwd`, `RUST_LOG` as given.

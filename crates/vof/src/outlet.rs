@@ -119,27 +119,31 @@ impl Outlets {
         ijk
     }
 
+    /// Every face of the sides that hold an outlet face: the side, the face's linear
+    /// index `t0 + n0 t1` and its tangential cell indices `[t0, t1]`, in that order.
+    fn faces(&self) -> impl Iterator<Item = (Side, usize, [usize; 2])> + use<> {
+        let dims = self.dims;
+        let held: [bool; 6] = std::array::from_fn(|s| !self.outward[s].is_empty());
+        Side::ALL
+            .into_iter()
+            .filter(move |side| held[*side as usize])
+            .flat_map(move |side| {
+                let d = dims[side as usize];
+                (0..d[0] * d[1]).map(move |f| (side, f, [f % d[0], f / d[0]]))
+            })
+    }
+
     /// Reads the outward normal velocity of every outlet face from `u` (the velocity of
     /// the last projection).
     pub fn read_velocity(&mut self, boundaries: &Boundaries, u: &FaceVelocity) {
         let grid = u.grid();
-        for side in Side::ALL {
-            let s = side as usize;
-            if self.outward[s].is_empty() {
-                continue;
-            }
-            let d = self.dims[s];
-            for t1 in 0..d[1] {
-                for t0 in 0..d[0] {
-                    let f = t0 + d[0] * t1;
-                    self.outward[s][f] = if is_outlet(boundaries.kind_at(side, [t0, t1])) {
-                        let ijk = Outlets::face_sample(grid, side, [t0, t1]);
-                        side.outward_sign() * normal_component(u, side.axis(), ijk)
-                    } else {
-                        0.0
-                    };
-                }
-            }
+        for (side, f, t) in self.faces() {
+            self.outward[side as usize][f] = if is_outlet(boundaries.kind_at(side, t)) {
+                let ijk = Outlets::face_sample(grid, side, t);
+                side.outward_sign() * normal_component(u, side.axis(), ijk)
+            } else {
+                0.0
+            };
         }
     }
 
@@ -154,37 +158,28 @@ impl Outlets {
         mixture: Option<&Mixture>,
     ) {
         let grid = rho_face.grid();
-        for side in Side::ALL {
-            let s = side as usize;
-            if self.outward[s].is_empty() {
+        for (side, f, t) in self.faces() {
+            let PatchKind::PressureOutlet {
+                pressure,
+                backflow_liquid_fraction,
+            } = boundaries.kind_at(side, t)
+            else {
                 continue;
-            }
-            let d = self.dims[s];
-            for t1 in 0..d[1] {
-                for t0 in 0..d[0] {
-                    let PatchKind::PressureOutlet {
-                        pressure,
-                        backflow_liquid_fraction,
-                    } = boundaries.kind_at(side, [t0, t1])
-                    else {
-                        continue;
-                    };
-                    let f = t0 + d[0] * t1;
-                    let un = self.outward[s][f];
-                    self.pressure[s][f] = if un < 0.0 {
-                        let rho = match mixture {
-                            Some(m) => m.density(*backflow_liquid_fraction),
-                            None => {
-                                let ijk = Outlets::face_sample(grid, side, [t0, t1]);
-                                normal_component(rho_face, side.axis(), ijk)
-                            }
-                        };
-                        pressure - 0.5 * rho * un * un
-                    } else {
-                        *pressure
-                    };
-                }
-            }
+            };
+            let s = side as usize;
+            let un = self.outward[s][f];
+            self.pressure[s][f] = if un < 0.0 {
+                let rho = match mixture {
+                    Some(m) => m.density(*backflow_liquid_fraction),
+                    None => {
+                        let ijk = Outlets::face_sample(grid, side, t);
+                        normal_component(rho_face, side.axis(), ijk)
+                    }
+                };
+                pressure - 0.5 * rho * un * un
+            } else {
+                *pressure
+            };
         }
     }
 

@@ -166,22 +166,22 @@ impl Coupler for UnresolvedCoupler {
             }
         }
         // ω at the particles (the Saffman–Mei lift).
-        let mut omega = vec![Vec3::zeros(); n];
+        let mut omega = Vec::new();
         if self.params.forces.lift {
             self.faces.to_cells(flow.velocity(), &mut self.cells);
             let periodic =
                 [Axis::X, Axis::Y, Axis::Z].map(|a| flow.boundaries().is_periodic_axis(a));
-            let grid = self.faces.grid().clone();
+            let grid = self.faces.grid();
             let vort = self
                 .vorticity
-                .get_or_insert_with(|| std::array::from_fn(|_| CellField::zeros(&grid)));
+                .get_or_insert_with(|| std::array::from_fn(|_| CellField::zeros(grid)));
             vorticity(&self.cells, periodic, vort);
             for (field, out) in vort.iter().zip(self.gather.iter_mut()) {
                 Self::gather_cells(&mut self.map, field, out)?;
             }
-            for (k, w) in omega.iter_mut().enumerate() {
-                *w = Vec3::new(self.gather[0][k], self.gather[1][k], self.gather[2][k]);
-            }
+            omega.extend(
+                (0..n).map(|k| Vec3::new(self.gather[0][k], self.gather[1][k], self.gather[2][k])),
+            );
         }
         self.gather_faces(flow.velocity())?;
         self.drag_coefficients(world, formulation);
@@ -200,7 +200,12 @@ impl Coupler for UnresolvedCoupler {
             self.v_start[k] = particles.velocities()[idx];
         }
         let masses: Vec<f64> = index.iter().map(|&i| particles.masses()[i]).collect();
-        let world_radii: Vec<f64> = index.iter().map(|&i| particles.radii()[i]).collect();
+        // The diameters the lift needs (read now: the loop below writes the world).
+        let diameters: Vec<f64> = if self.params.forces.lift {
+            index.iter().map(|&i| 2.0 * particles.radii()[i]).collect()
+        } else {
+            Vec::new()
+        };
         {
             let terms = world.fluid_terms_mut();
             let explicit = self.params.drag_treatment == DragTreatment::Explicit;
@@ -230,8 +235,13 @@ impl Coupler for UnresolvedCoupler {
             }
             if self.params.forces.lift {
                 let u = Vec3::new(self.gather[0][k], self.gather[1][k], self.gather[2][k]);
-                let d = 2.0 * world_radii[k];
-                reacting += saffman_mei_lift(u - self.v_start[k], omega[k], d, rho, self.mu_at[k]);
+                reacting += saffman_mei_lift(
+                    u - self.v_start[k],
+                    omega[k],
+                    diameters[k],
+                    rho,
+                    self.mu_at[k],
+                );
             }
             if let Some(drag) = self.explicit_drag.get(k)
                 && self.params.drag_treatment == DragTreatment::Explicit

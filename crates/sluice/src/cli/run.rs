@@ -192,31 +192,26 @@ pub fn run(args: &RunArgs) -> Result<ExitCode, Failure> {
     let end = end?;
     let dem_steps = sim.dem().map_or(0, |d| d.steps()) - dem_steps0;
     match end {
-        RunEnd::Done if sim.timings().steps == 0 => {
-            // A run killed between its last step and its chart gets the chart now: it is
-            // drawn from the diagnostics already written, so it is the one the run would
-            // have drawn.
+        RunEnd::Done => {
+            // The chart is a view of the series already written, so a restart that finds
+            // the run at its end (one killed between its last step and its chart) draws
+            // the chart the run would have drawn. A failure to draw it is reported, and
+            // the run, whose files are whole, still succeeds.
             let png = super::summary_png::write_summary_png(sim.output_dir());
             if !args.quiet {
-                say!(
-                    "done: nothing to run, the run is at its end time {} s (raise end_time or --until to go on)",
-                    sim.time()
-                );
+                if sim.timings().steps == 0 {
+                    say!(
+                        "done: nothing to run, the run is at its end time {} s (raise end_time or --until to go on)",
+                        sim.time()
+                    );
+                } else {
+                    say!("{}", summary(&sim, wall, dem_steps));
+                    if let Ok(p) = &png {
+                        say!("  chart      {}", p.display());
+                    }
+                }
                 if let Err(e) = png {
                     eprintln!("warning: summary.png not drawn: {e}");
-                }
-            }
-            Ok(ExitCode::SUCCESS)
-        }
-        RunEnd::Done => {
-            // The chart is a view of the series already written: a failure to draw it
-            // is reported, and the run, whose files are whole, still succeeds.
-            let png = super::summary_png::write_summary_png(sim.output_dir());
-            if !args.quiet {
-                say!("{}", summary(&sim, wall, dem_steps));
-                match png {
-                    Ok(p) => say!("  chart      {}", p.display()),
-                    Err(e) => eprintln!("warning: summary.png not drawn: {e}"),
                 }
             }
             Ok(ExitCode::SUCCESS)
